@@ -21,6 +21,7 @@
 
 pub mod fastmath;
 mod special;
+mod sphere;
 
 use core::f64::consts::FRAC_PI_2;
 
@@ -178,6 +179,9 @@ impl Mapping {
                 }
             });
         }
+        if let Some(done) = sphere::forward_f64(self, a, b, oa, ob, degrees) {
+            return done;
+        }
         if self.domain().is_spherical() {
             run2(a, b, oa, ob, |lon, lat| {
                 let (lon, lat) = sphere_in(lon, lat, degrees);
@@ -216,6 +220,9 @@ impl Mapping {
                 let (Fast(lon), Fast(lat)) = self.from_centre(Fast(lon), Fast(lat));
                 sphere_out(lon, lat, degrees)
             });
+        }
+        if let Some(done) = sphere::inverse_f64(self, a, b, oa, ob, degrees) {
+            return done;
         }
         if self.domain().is_spherical() {
             run2(a, b, oa, ob, |x, y| {
