@@ -129,6 +129,8 @@ fn main() {
             "--n" => o.n = num("--n") as usize,
             "--block" => o.block = num("--block") as usize,
             "--samples" => o.samples = num("--samples") as usize,
+            // the baseline loops only, without the AVX2 + FMA copies (sds::batch::simd)
+            "--no-simd" => sds::batch::simd::set_enabled(false),
             "--min-ms" => o.min_s = num("--min-ms") / 1e3,
             "--threads-sweep" => o.sweep = true,
             "--bench" => {} // passed by `cargo bench`

@@ -27,7 +27,7 @@ use core::f64::consts::FRAC_PI_2;
 
 use rayon::prelude::*;
 
-use crate::domain::in_disc;
+use crate::domain::{in_disc, in_square};
 use fastmath::Fast;
 use crate::disc_square::Method;
 use crate::mapping::{Domain, Layout, Mapping, RIM_BAND, RIM_BAND_F32};
@@ -143,6 +143,175 @@ where
     Ok(())
 }
 
+/// Run a branch-free kernel over paired inputs into paired outputs, in two passes per chunk:
+/// `fast` for every point (straight-line code, which the compiler vectorises), returning with its
+/// value whether the point needs `exact` (the generic code, for the rare points the fast formula
+/// leaves to it: next to a corner, a rounding that left the domain...); then `exact` for the
+/// flagged points only. Each chunk runs the AVX2 + FMA copy of the loops where the CPU has them
+/// ([`simd`]); the results are the same to the bit either way.
+pub(super) fn run2_two_pass<I, O, F, E>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], fast: F, exact: E) -> Result<(), LengthMismatch>
+where
+    I: Copy + Sync,
+    O: Send,
+    F: Fn(I, I) -> (O, O, bool) + Sync,
+    E: Fn(I, I) -> (O, O) + Sync,
+{
+    run2_chunks(a, b, oa, ob, |a, b, oa, ob| {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
+            return unsafe { simd::two_pass_avx2(a, b, oa, ob, &fast, &exact) };
+        }
+        two_pass(a, b, oa, ob, &fast, &exact)
+    })
+}
+
+/// Run a branch-free kernel that needs no second pass over paired inputs into paired outputs,
+/// on the AVX2 + FMA copy of its loop where the CPU has it ([`simd`]).
+pub(super) fn run2_simd<I, O, F>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], f: F) -> Result<(), LengthMismatch>
+where
+    I: Copy + Sync,
+    O: Send,
+    F: Fn(I, I) -> (O, O) + Sync,
+{
+    run2_chunks(a, b, oa, ob, |a, b, oa, ob| {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
+            return unsafe { simd::one_pass_avx2(a, b, oa, ob, &f) };
+        }
+        one_pass(a, b, oa, ob, &f)
+    })
+}
+
+/// The loop of [`run2_simd`] over one chunk.
+#[inline(always)]
+fn one_pass<I: Copy, O, F: Fn(I, I) -> (O, O)>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], f: &F) {
+    for (((&p, &q), x), y) in a.iter().zip(b).zip(oa.iter_mut()).zip(ob.iter_mut()) {
+        (*x, *y) = f(p, q);
+    }
+}
+
+/// The two passes of [`run2_two_pass`] over one chunk (at most [`CHUNK`] points).
+#[inline(always)]
+fn two_pass<I, O, F, E>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], fast: &F, exact: &E)
+where
+    I: Copy,
+    F: Fn(I, I) -> (O, O, bool),
+    E: Fn(I, I) -> (O, O),
+{
+    let mut flags = [0u8; CHUNK];
+    let flags = &mut flags[..a.len()];
+    for ((((&p, &q), x), y), f) in a.iter().zip(b).zip(oa.iter_mut()).zip(ob.iter_mut()).zip(flags.iter_mut()) {
+        let (px, py, flag) = fast(p, q);
+        (*x, *y, *f) = (px, py, flag as u8);
+    }
+    // Eight flags at a time: a whole word of zeros is the common case.
+    for (k, w) in flags.chunks(8).enumerate() {
+        let any = match <[u8; 8]>::try_from(w) {
+            Ok(word) => u64::from_ne_bytes(word) != 0,
+            Err(_) => w.iter().any(|&f| f != 0),
+        };
+        if any {
+            for (j, &f) in w.iter().enumerate() {
+                if f != 0 {
+                    let i = 8 * k + j;
+                    (oa[i], ob[i]) = exact(a[i], b[i]);
+                }
+            }
+        }
+    }
+}
+
+/// Run-time dispatch of the kernels' loops to a copy compiled for AVX2 + FMA (x86-64). The copy
+/// does the same IEEE operations in wider registers (Rust never fuses `a * b + c` unasked, and
+/// `mul_add` is fused either way), so its results are the same to the bit; only the speed
+/// differs (the squircle disc -> square 1.7x on one thread here, docs/BENCHMARKS.md).
+pub mod simd {
+    use core::sync::atomic::{AtomicBool, Ordering};
+
+    static OFF: AtomicBool = AtomicBool::new(false);
+
+    /// Turn the AVX2 copies off (`false`) or back on: for tests and benchmarks that compare the
+    /// two paths. Process-wide.
+    pub fn set_enabled(on: bool) {
+        OFF.store(!on, Ordering::Relaxed);
+    }
+
+    /// Do the kernels run their AVX2 + FMA copies (the CPU has both, and they are not turned off)?
+    pub fn avx2() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            !OFF.load(Ordering::Relaxed) && std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    /// [`super::one_pass`] compiled for AVX2 + FMA.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA ([`avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn one_pass_avx2<I: Copy, O, F: Fn(I, I) -> (O, O)>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], f: &F) {
+        super::one_pass(a, b, oa, ob, f)
+    }
+
+    /// [`super::two_pass`] compiled for AVX2 + FMA.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA ([`avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn two_pass_avx2<I, O, F, E>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], fast: &F, exact: &E)
+    where
+        I: Copy,
+        F: Fn(I, I) -> (O, O, bool),
+        E: Fn(I, I) -> (O, O),
+    {
+        super::two_pass(a, b, oa, ob, fast, exact)
+    }
+}
+
+/// `$body` with `$f` bound to the branch-free main pass of `disc/METHOD` ([`run2_two_pass`]) in
+/// the direction named, for the methods that have one (a function item or closure, so that it
+/// inlines into the loop): the value, NaN outside the domain, and whether the point needs the
+/// generic [`disc_forward`] / [`disc_inverse`]; `$other` for the methods without one.
+macro_rules! with_disc_fast {
+    (forward $m:expr, $f:ident => $body:expr; else $other:expr) => {
+        match $m {
+            Method::Shirley => {
+                let $f = |u: f64, v: f64| {
+                    let (x, y) = special::shirley_disc_to_square_or_nan(u, v);
+                    (x, y, false)
+                };
+                $body
+            }
+            Method::Squircle => { let $f = special::squircle_disc_to_square; $body }
+            Method::Elliptical => { let $f = special::elliptical_disc_to_square; $body }
+            Method::Stretch | Method::Conformal => $other,
+        }
+    };
+    (inverse $m:expr, $f:ident => $body:expr; else $other:expr) => {
+        match $m {
+            Method::Shirley => {
+                // flagged: the rare point that sin^2 + cos^2 rounding left outside the disc
+                let $f = |x: f64, y: f64| {
+                    let (u, v) = special::shirley_square_to_disc_or_nan(x, y);
+                    (u, v, !in_disc(u, v) & in_square(x, y))
+                };
+                $body
+            }
+            Method::Squircle => { let $f = special::squircle_square_to_disc; $body }
+            Method::Elliptical => { let $f = special::elliptical_square_to_disc; $body }
+            Method::Stretch | Method::Conformal => $other,
+        }
+    };
+}
+
 /// `$body` with `$k` bound to the method `$m` as a constant, one copy per method: the loop inside
 /// then has no dispatch left, and the small methods' loops become straight-line code.
 macro_rules! per_method {
@@ -161,14 +330,11 @@ impl Mapping {
     /// Forward on f64 slices. Sphere inputs in radians, or degrees if `degrees`.
     pub fn forward_f64(&self, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
         if let Layout::DiscSquare(Method::Shirley) = self.layout {
-            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| {
-                for (((&u, &v), x), y) in a.iter().zip(b).zip(oa.iter_mut()).zip(ob.iter_mut()) {
-                    (*x, *y) = special::shirley_disc_to_square_or_nan(u, v);
-                }
-            });
+            return run2_simd(a, b, oa, ob, special::shirley_disc_to_square_or_nan);
         }
         if let Layout::DiscSquare(m) = self.layout {
-            return per_method!(m, K => run2(a, b, oa, ob, |u, v| disc_forward(K, u, v)));
+            return with_disc_fast!(forward m, fast => run2_two_pass(a, b, oa, ob, fast, |u, v| disc_forward(m, u, v));
+                else per_method!(m, K => run2(a, b, oa, ob, |u, v| disc_forward(K, u, v))));
         }
         if let Layout::Quincuncial(Projection::Lambert, Method::Shirley) = self.layout {
             return run2(a, b, oa, ob, |lon, lat| {
@@ -194,22 +360,9 @@ impl Mapping {
 
     /// Inverse on f64 slices. Sphere outputs in radians, or degrees if `degrees`.
     pub fn inverse_f64(&self, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
-        if let Layout::DiscSquare(Method::Shirley) = self.layout {
-            // Two passes per chunk: the branch-free map (the compiler vectorises it), then the
-            // rare point that rounding left outside the disc, as disc_square_inverse clamps it.
-            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| {
-                for (((&x, &y), u), v) in a.iter().zip(b).zip(oa.iter_mut()).zip(ob.iter_mut()) {
-                    (*u, *v) = special::shirley_square_to_disc_or_nan(x, y);
-                }
-                for (u, v) in oa.iter_mut().zip(ob.iter_mut()) {
-                    if !in_disc(*u, *v) {
-                        (*u, *v) = crate::domain::clamp_disc(*u, *v);
-                    }
-                }
-            });
-        }
         if let Layout::DiscSquare(m) = self.layout {
-            return per_method!(m, K => run2(a, b, oa, ob, |x, y| disc_inverse(K, x, y)));
+            return with_disc_fast!(inverse m, fast => run2_two_pass(a, b, oa, ob, fast, |x, y| disc_inverse(m, x, y));
+                else per_method!(m, K => run2(a, b, oa, ob, |x, y| disc_inverse(K, x, y))));
         }
         if let Layout::Quincuncial(Projection::Lambert, Method::Shirley) = self.layout {
             return run2(a, b, oa, ob, |x, y| {
@@ -237,10 +390,20 @@ impl Mapping {
     /// Forward on f32 slices (computed in f64, rounded once).
     pub fn forward_f32(&self, a: &[f32], b: &[f32], oa: &mut [f32], ob: &mut [f32], degrees: bool) -> Result<(), LengthMismatch> {
         if let Layout::DiscSquare(m) = self.layout {
-            return per_method!(m, K => run2(a, b, oa, ob, |u, v| {
+            let exact = |u: f32, v: f32| {
+                let (x, y) = disc_forward(m, u as f64, v as f64);
+                (x as f32, y as f32)
+            };
+            return with_disc_fast!(forward m, fast => {
+                let fast = |u: f32, v: f32| {
+                    let (x, y, flag) = fast(u as f64, v as f64);
+                    (x as f32, y as f32, flag)
+                };
+                run2_two_pass(a, b, oa, ob, fast, exact)
+            }; else per_method!(m, K => run2(a, b, oa, ob, |u, v| {
                 let (x, y) = disc_forward(K, u as f64, v as f64);
                 (x as f32, y as f32)
-            }));
+            })));
         }
         let disc_out = self.codomain() == Domain::Disc;
         let spherical = self.domain().is_spherical();
@@ -258,10 +421,22 @@ impl Mapping {
     /// Inverse on f32 slices (computed in f64, rounded once).
     pub fn inverse_f32(&self, a: &[f32], b: &[f32], oa: &mut [f32], ob: &mut [f32], degrees: bool) -> Result<(), LengthMismatch> {
         if let Layout::DiscSquare(m) = self.layout {
-            return per_method!(m, K => run2(a, b, oa, ob, |x, y| {
+            let exact = |x: f32, y: f32| {
+                let (u, v) = disc_inverse(m, x as f64, y as f64);
+                disc_f32(u, v)
+            };
+            return with_disc_fast!(inverse m, fast => {
+                // The f32 rounding can leave the disc too: flagged, and stepped back by disc_f32.
+                let fast = |x: f32, y: f32| {
+                    let (u, v, flag) = fast(x as f64, y as f64);
+                    let (a, b) = (u as f32, v as f32);
+                    (a, b, flag | (a as f64 * a as f64 + b as f64 * b as f64 > 1.0))
+                };
+                run2_two_pass(a, b, oa, ob, fast, exact)
+            }; else per_method!(m, K => run2(a, b, oa, ob, |x, y| {
                 let (u, v) = disc_inverse(K, x as f64, y as f64);
                 disc_f32(u, v)
-            }));
+            })));
         }
         let disc_out = self.domain() == Domain::Disc;
         let spherical = self.domain().is_spherical();

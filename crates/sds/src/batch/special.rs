@@ -8,6 +8,8 @@
 use core::f64::consts::PI;
 
 use super::fastmath::{atan_ratio, mask, pick, reduce_odd_pio4, sin_cos_pio4, Fast, PIO4_HI, PIO4_LO};
+use crate::disc_square::elliptical::{self, NEAR_CORNER_SUM};
+use crate::disc_square::squircle::{NEAR_CORNER, RIM_ULPS};
 use crate::domain::clamp_square;
 use crate::layout::quincuncial::{diamond_to_square, fold, in_diamond, square_to_diamond};
 use crate::sphere_disc::{colatitude_of, latitude_of, Projection};
@@ -133,8 +135,106 @@ pub fn quincuncial_lambert_shirley_inverse(a: f64, b: f64) -> (f64, f64) {
     (lon, if north { lat } else { -lat })
 }
 
+// --- squircle and elliptical: the main pass and its flag ------------------------------------------
+
+/// Below this u^2 + v^2 (or x^2 + y^2) the kernels' products of squares could underflow; there
+/// the squircle's factor is 1 to rounding (it differs from 1 by about the norm squared), and is
+/// taken as 1, signed zeros and subnormals kept, as the generic code does at the centre.
+const TINY_NORM2: f64 = 1e-150;
+
+/// A coordinate clamped to [-1, 1] by selects (NaN stays NaN), as [`clamp_square`] does.
+#[inline(always)]
+fn clamp_unit(x: f64) -> f64 {
+    if x > 1.0 {
+        1.0
+    } else if x < -1.0 {
+        -1.0
+    } else {
+        x
+    }
+}
+
+/// NaN in both coordinates where `keep` is false, by selects.
+#[inline(always)]
+fn nan_unless(keep: bool, x: f64, y: f64) -> (f64, f64) {
+    let m = mask(keep);
+    (pick(m, x, f64::NAN), pick(m, y, f64::NAN))
+}
+
+/// `disc/squircle` disc -> square for any point, branch-free: the value of
+/// [`crate::disc_square::squircle::disc_to_square`] (clamped into the square) within a few ulp,
+/// NaN outside the closed disc, and a flag where the point needs the generic code: next to a
+/// corner (1 - q < [`NEAR_CORNER`]), where that code evaluates 1 - h^2 from exact squares and puts
+/// the rim exactly on the border.
+///
+/// With A = u^2 + v^2, 1 - q = N/A with N = A - (2uv)^2, so the factor
+/// sqrt(2 / (1 + sqrt(1 - q))) is sqrt(2A / (A + sqrt(A N))): one division and two square roots
+/// where the generic code has two and three (hypot included). N cancels only next to the corners,
+/// which are flagged; elsewhere N >= A/16 and its rounding moves the factor by a few ulp at most,
+/// as the generic code's 1 - h^2 does. On the axes N = A exactly, sqrt(A A) = A, and the factor
+/// is 1 exactly: the axes map onto themselves to the bit, as in the generic code.
+#[inline(always)]
+pub fn squircle_disc_to_square(u: f64, v: f64) -> (f64, f64, bool) {
+    let (uu, vv) = (u * u, v * v);
+    let a = uu + vv;
+    let n = a - (2.0 * u * v) * (2.0 * u * v);
+    let g = ((a + a) / (a + (a * n).sqrt())).sqrt();
+    let g = if a >= TINY_NORM2 { g } else { 1.0 };
+    let inside = a <= 1.0; // crate::domain::in_disc
+    let (x, y) = nan_unless(inside, clamp_unit(u * g), clamp_unit(v * g));
+    (x, y, inside & !(n >= NEAR_CORNER * a))
+}
+
+/// `disc/squircle` square -> disc for any point, branch-free: the value of
+/// [`crate::disc_square::squircle::square_to_disc`] within a few ulp, NaN outside the closed
+/// square, and a flag where rounding left the result outside the disc (the generic code's clamp).
+///
+/// The generic k^2 = (x y / hypot(x, y))^2 is x^2 y^2 / (x^2 + y^2) <= 1/2 here, so
+/// f = sqrt(1 - k^2) is one division and one square root (no hypot), without cancellation.
+#[inline(always)]
+pub fn squircle_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
+    let (xx, yy) = (x * x, y * y);
+    let a = xx + yy;
+    let f = (1.0 - xx * yy / a).sqrt();
+    let f = if a >= TINY_NORM2 { f } else { 1.0 };
+    let (u, v) = (x * f, y * f);
+    let inside = x.abs() <= 1.0 && y.abs() <= 1.0; // crate::domain::in_square
+    let (u, v) = nan_unless(inside, u, v);
+    (u, v, inside & !(u * u + v * v <= 1.0))
+}
+
+/// `disc/elliptical` disc -> square for any point, branch-free: the generic code's formula
+/// (x = 2 sqrt2 u / d_x, y = 2 sqrt2 v / d_y with d = sqrt(P) + sqrt(M) from
+/// [`elliptical::denominator`], already free of branches) with the two divisions made one,
+/// x = u d_y r and y = v d_x r with r = 2 sqrt2 / (d_x d_y) (2 <= d <= 2 sqrt2: nothing overflows; two
+/// roundings more, within 3 ulp of the generic value), clamped into the square, NaN outside
+/// the closed disc, and a flag for the points that may be on the rim next to a corner
+/// (|u| + |v| >= [`NEAR_CORNER_SUM`] and |1 - u^2 - v^2| within 8 ulp, a superset of the generic
+/// code's exact 4-ulp rim test), where the generic code puts the rim exactly on the border.
+#[inline(always)]
+pub fn elliptical_disc_to_square(u: f64, v: f64) -> (f64, f64, bool) {
+    let (dx, dy) = (elliptical::denominator(u, v), elliptical::denominator(v, u));
+    let r = (2.0 * core::f64::consts::SQRT_2) / (dx * dy);
+    let (x, y) = (u * (dy * r), v * (dx * r));
+    let (uu, vv) = (u * u, v * v);
+    let inside = uu + vv <= 1.0;
+    let (x, y) = nan_unless(inside, clamp_unit(x), clamp_unit(y));
+    let rim = ((1.0 - uu) - vv).abs() <= 2.0 * RIM_ULPS;
+    (x, y, inside & rim & (u.abs() + v.abs() >= NEAR_CORNER_SUM))
+}
+
+/// `disc/elliptical` square -> disc for any point, branch-free: the generic formula, NaN outside
+/// the closed square, and a flag where rounding left the result outside the disc.
+#[inline(always)]
+pub fn elliptical_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
+    let (u, v) = elliptical::square_to_disc(x, y);
+    let inside = x.abs() <= 1.0 && y.abs() <= 1.0;
+    let (u, v) = nan_unless(inside, u, v);
+    (u, v, inside & !(u * u + v * v <= 1.0))
+}
+
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::disc_square::shirley;
 
@@ -155,7 +255,7 @@ mod tests {
     }
 
     /// Disc points: uniform, on the axes, diagonals, rim, tiny, signed zeros.
-    fn disc_points(n: usize) -> Vec<(f64, f64)> {
+    pub(super) fn disc_points(n: usize) -> Vec<(f64, f64)> {
         let mut g = Lcg(2024);
         let mut v = Vec::with_capacity(n + 10_000);
         for _ in 0..n {
@@ -275,6 +375,149 @@ mod tests {
             let e = (dl / (PI * f64::EPSILON)).max(err(lat, b, 1.0));
             assert!(e <= 4.0, "({x}, {y}): ({lon}, {lat}) vs ({a}, {b}), {e}");
             assert!(lon > -PI && lon <= PI && lat.abs() <= core::f64::consts::FRAC_PI_2);
+        }
+    }
+}
+
+/// The squircle and elliptical kernels (the branch-free pass and its exact second pass) against
+/// the generic code on the platform libm, and the AVX2 copies of the loops against the baseline.
+#[cfg(test)]
+mod disc_kernel_tests {
+    use super::tests::{disc_points, err, Lcg};
+    use crate::spec::parse;
+
+    /// Square points: uniform, the border, axes, diagonals, next to the corners, tiny, signed
+    /// zeros, and a few outside or not numbers.
+    fn square_points(n: usize) -> Vec<(f64, f64)> {
+        let mut g = Lcg(97);
+        let mut pts: Vec<(f64, f64)> = (0..n).map(|_| (2.0 * g.unit() - 1.0, 2.0 * g.unit() - 1.0)).collect();
+        for i in 0..2000 {
+            let a = 2.0 * g.unit() - 1.0;
+            let e = 10f64.powi(-(i % 320));
+            let c = 1.0 - e;
+            pts.extend([(a, a), (-a, a), (a * e, a), (a, a * e), (0.0, a), (-0.0, -a), (a, 0.0), (1.0, a), (a, -1.0), (c, 1.0), (c, c), (-1.0, -c), (e, e), (-e, e)]);
+        }
+        pts.extend([(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (1.0, 1.0), (-1.0, 1.0), (5e-324, 0.0), (5e-324, -5e-324), (1e-160, 1e-160)]);
+        pts.extend([(1.0 + 1e-16, 0.0), (0.0, -1.0000000000000002), (f64::NAN, 0.0), (0.5, f64::INFINITY), (2.0, 2.0)]);
+        pts
+    }
+
+    /// Disc points: [`disc_points`], plus the rim next to the corners, tiny and outside.
+    fn disc_points_all(n: usize) -> Vec<(f64, f64)> {
+        let mut v = disc_points(n);
+        let mut g = Lcg(5);
+        for _ in 0..20_000 {
+            // rim points within 0.05 rad of a diagonal, and the square border's exact images
+            let t = core::f64::consts::FRAC_PI_4 * (1.0 + 0.06 * (2.0 * g.unit() - 1.0));
+            v.push(t.sin_cos());
+            let y = 1.0 - 1e-3 * g.unit();
+            let (a, b) = crate::disc_square::Method::Squircle.square_to_disc(1.0, y);
+            v.push((a, b));
+            let (a, b) = crate::disc_square::Method::Elliptical.square_to_disc(y, -1.0);
+            v.push((a, b));
+        }
+        v.extend([(1e-160, 1e-160), (1e-76, -1e-76), (1.0 + 1e-16, 0.0), (0.8, 0.6000000000000001), (f64::NAN, 0.0), (f64::INFINITY, 0.0)]);
+        v
+    }
+
+    /// The kernel (forward or inverse on slices) against the generic scalar code: within 4 ulp of
+    /// the output's scale, NaN exactly where the generic code has NaN, and zeros to the bit.
+    fn check(spec: &str, forward: bool, pts: &[(f64, f64)]) {
+        let m = parse(spec).unwrap();
+        let (a, b): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
+        let (mut x, mut y) = (vec![0.0; a.len()], vec![0.0; a.len()]);
+        if forward {
+            m.forward_f64(&a, &b, &mut x, &mut y, false).unwrap();
+        } else {
+            m.inverse_f64(&a, &b, &mut x, &mut y, false).unwrap();
+        }
+        for i in 0..a.len() {
+            let (p, q) = if forward { m.forward(a[i], b[i]) } else { m.inverse(a[i], b[i]) };
+            if p.is_nan() {
+                assert!(x[i].is_nan() && y[i].is_nan(), "{spec} ({}, {}): ({}, {}) not NaN", a[i], b[i], x[i], y[i]);
+                continue;
+            }
+            let e = err(x[i], p, 1.0).max(err(y[i], q, 1.0));
+            assert!(e <= 4.0, "{spec} {forward} ({}, {}): ({}, {}) vs ({p}, {q}), {e} ulp", a[i], b[i], x[i], y[i]);
+            for (got, want) in [(x[i], p), (y[i], q)] {
+                if want == 0.0 {
+                    assert_eq!(got.to_bits(), want.to_bits(), "{spec} {forward} ({}, {}): ({}, {}) vs ({p}, {q})", a[i], b[i], x[i], y[i]);
+                }
+            }
+            if forward {
+                assert!(x[i].abs() <= 1.0 && y[i].abs() <= 1.0);
+            } else {
+                assert!(crate::domain::in_disc(x[i], y[i]), "{spec} ({}, {}) left the disc", a[i], b[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn squircle_and_elliptical_kernels_match_the_generic_code() {
+        let (disc, square) = (disc_points_all(1_000_000), square_points(1_000_000));
+        for spec in ["disc/squircle", "disc/elliptical", "disc/shirley"] {
+            check(spec, true, &disc);
+            check(spec, false, &square);
+        }
+    }
+
+    /// The rim next to a corner goes exactly onto the border (the flagged second pass), as in the
+    /// generic code: the round trip of border points stays on the border to the bit.
+    #[test]
+    fn border_points_round_trip_onto_the_border() {
+        let mut g = Lcg(11);
+        for spec in ["disc/squircle", "disc/elliptical"] {
+            let m = parse(spec).unwrap();
+            let ys: Vec<f64> = (0..50_000).map(|i| if i % 2 == 0 { 1.0 - 1e-6 * g.unit() } else { 2.0 * g.unit() - 1.0 }).collect();
+            let xs = vec![1.0; ys.len()];
+            let (mut u, mut v) = (vec![0.0; ys.len()], vec![0.0; ys.len()]);
+            m.inverse_f64(&xs, &ys, &mut u, &mut v, false).unwrap();
+            let (mut x, mut y) = (vec![0.0; ys.len()], vec![0.0; ys.len()]);
+            m.forward_f64(&u, &v, &mut x, &mut y, false).unwrap();
+            for i in 0..ys.len() {
+                // next to the corner exactly on the border; elsewhere within rounding
+                if ys[i] > 0.999 {
+                    assert_eq!(x[i], 1.0, "{spec} y = {}", ys[i]);
+                } else {
+                    assert!((x[i] - 1.0).abs() <= 4.0 * f64::EPSILON, "{spec} y = {}: {}", ys[i], x[i]);
+                }
+                assert!((y[i] - ys[i]).abs() <= 4.0 * f64::EPSILON, "{spec} y = {}: {}", ys[i], y[i]);
+            }
+        }
+    }
+
+    /// The AVX2 + FMA copies of the loops give the same bits as the baseline loops, f64 and f32,
+    /// for every kernel that has a copy.
+    #[test]
+    fn simd_copies_agree_with_the_baseline_to_the_bit() {
+        let disc = disc_points_all(200_000);
+        let square = square_points(200_000);
+        let (da, db): (Vec<f64>, Vec<f64>) = disc.iter().copied().unzip();
+        let (sa, sb): (Vec<f64>, Vec<f64>) = square.iter().copied().unzip();
+        let run = |spec: &str, simd: bool| {
+            crate::batch::simd::set_enabled(simd);
+            let m = parse(spec).unwrap();
+            let mut out = Vec::new();
+            for (a, b, fwd) in [(&da, &db, true), (&sa, &sb, false)] {
+                let (mut x, mut y) = (vec![0.0; a.len()], vec![0.0; a.len()]);
+                let (a32, b32): (Vec<f32>, Vec<f32>) = (a.iter().map(|&t| t as f32).collect(), b.iter().map(|&t| t as f32).collect());
+                let (mut x32, mut y32) = (vec![0f32; a.len()], vec![0f32; a.len()]);
+                if fwd {
+                    m.forward_f64(a, b, &mut x, &mut y, false).unwrap();
+                    m.forward_f32(&a32, &b32, &mut x32, &mut y32, false).unwrap();
+                } else {
+                    m.inverse_f64(a, b, &mut x, &mut y, false).unwrap();
+                    m.inverse_f32(&a32, &b32, &mut x32, &mut y32, false).unwrap();
+                }
+                out.extend(x.iter().chain(&y).map(|t| t.to_bits()));
+                out.extend(x32.iter().chain(&y32).map(|t| t.to_bits() as u64));
+            }
+            out
+        };
+        for spec in ["disc/squircle", "disc/elliptical", "disc/shirley"] {
+            let (fast, base) = (run(spec, true), run(spec, false));
+            crate::batch::simd::set_enabled(true);
+            assert!(fast == base, "{spec}: the AVX2 copy differs from the baseline");
         }
     }
 }

@@ -34,7 +34,7 @@ const SQRT_2_LO: f64 = -9.667293313452913e-17;
 
 /// |u| + |v| above this is next to a corner (sqrt 2 there); below it a rim point's image is
 /// well conditioned and needs no exact rim test.
-const NEAR_CORNER_SUM: f64 = 1.3;
+pub(crate) const NEAR_CORNER_SUM: f64 = 1.3;
 
 /// sqrt2 - (a + b) for a, b >= 0, accurate also when a + b is close to sqrt 2.
 #[inline(always)]
@@ -50,13 +50,19 @@ fn sqrt2_minus_sum<T: Real>(a: T, b: T) -> T {
 /// One coordinate of disc -> square: the output along `a`'s axis, `b` being the other input.
 #[inline(always)]
 fn coordinate<T: Real>(a: T, b: T) -> T {
+    a.scale(2.0 * SQRT_2) / denominator(a, b)
+}
+
+/// sqrt(P) + sqrt(M) of the coordinate along `a`'s axis (between 2 and 2 sqrt 2 + 1 in the disc).
+#[inline(always)]
+pub(crate) fn denominator<T: Real>(a: T, b: T) -> T {
     let (aa, ab) = (a.abs(), b.abs());
     let p = (T::cst(SQRT_2) + aa - ab) * (T::cst(SQRT_2) + aa + ab);
     let m1 = sqrt2_minus_sum(aa, ab);
     let m1 = if m1.value() > 0.0 { m1 } else { T::cst(0.0) };
     let m = m1 * (T::cst(SQRT_2) - aa + ab);
     let root_m = if m.value() > 0.0 { m.sqrt() } else { T::cst(0.0) };
-    a.scale(2.0 * SQRT_2) / (p.sqrt() + root_m)
+    p.sqrt() + root_m
 }
 
 /// Disc -> square. Expects a point of the closed unit disc.

@@ -73,7 +73,7 @@ pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
 
 /// 1 - q below this is "next to a corner" (the disc points within about 0.1 of a corner's
 /// image): only there is 1 - h^2 evaluated exactly and the rim put on the border.
-const NEAR_CORNER: f64 = 1.0 / 16.0;
+pub(crate) const NEAR_CORNER: f64 = 1.0 / 16.0;
 
 /// |1 - u^2 - v^2| at most this is the rim (4 ulp of 1).
 pub(crate) const RIM_ULPS: f64 = 4.0 * f64::EPSILON;
