@@ -236,8 +236,8 @@ def reproject(
         Draw a progress bar on stderr for long work (the CLI sets it when stderr is a terminal).
     max_error : float
         Along each output row the source coordinates are mapped exactly at every 16th pixel and
-        interpolated in between where checks at the midpoint and quarter points show the error
-        is at most this many source pixels (default 1/32; spans holding a seam, the longitude
+        interpolated in between (a parabola, or a straight line) where checks at the midpoint
+        and quarter points show the error is at most this many source pixels (default 1/32; spans holding a seam, the longitude
         wrap or the domain's edge are mapped exactly). 0 maps every pixel exactly (slower);
         nearest and antialiased always do.
 
