@@ -8,10 +8,20 @@ Rust; this package is its numpy API and the ``sds`` command line tool.
 >>> x, y = m.forward([0.0, 10.0], [45.0, -30.0], degrees=True)
 """
 
-from ._api import Mapping, describe, list_mappings
-from ._core import __version__
-from .analysis import Analysis, Tissot, analyze, tissot
-from .raster import read_image, reproject, tile_quincuncial, write_image  # noqa: F401
+import os as _os
+import sys as _sys
+
+# The `sds` command runs no linear algebra, but numpy's OpenBLAS starts a thread per core at
+# import, which spin for a while: about 0.05-0.1 s of CPU taken from the reprojection's own
+# threads on every CLI call. Only for the command (argv[0] is the `sds` script), and only when
+# the user has not chosen; a library user's process is left alone.
+if _os.path.basename(_sys.argv[0] if _sys.argv else "") == "sds":
+    _os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from ._api import Mapping, describe, list_mappings  # noqa: E402
+from ._core import __version__  # noqa: E402
+from .analysis import Analysis, Tissot, analyze, tissot  # noqa: E402
+from .raster import read_image, reproject, tile_quincuncial, write_image  # noqa: F401, E402
 
 # Loaded on first use (PEP 562): the world maps and the paper report are heavier imports that the
 # point commands and `sds reproject` do not need, and every CLI start pays for what is imported.
