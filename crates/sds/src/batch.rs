@@ -307,7 +307,8 @@ macro_rules! with_disc_fast {
             }
             Method::Squircle => { let $f = special::squircle_square_to_disc; $body }
             Method::Elliptical => { let $f = special::elliptical_square_to_disc; $body }
-            Method::Stretch | Method::Conformal => $other,
+            Method::Conformal => { let $f = special::conformal_square_to_disc; $body }
+            Method::Stretch => $other,
         }
     };
 }

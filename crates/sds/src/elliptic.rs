@@ -30,6 +30,7 @@
 use core::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI, SQRT_2};
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
+use crate::batch::fastmath as fm;
 use crate::real::Real;
 
 /// The parameter m = k^2 = 1/2.
@@ -407,6 +408,24 @@ fn sncndn_core<T: Real>(t: T) -> (T, T, T) {
     let cn = c * poly3(sigma, &TH_CN) / den;
     let dn = poly3(sigma, &TH_DN) / den;
     (if neg { -sn } else { sn }, cn, dn)
+}
+
+/// slh(t) = sn dn / cn and slh'(t) = 1 + (sn^2/cn)^2 / 2 (m = 1/2) for |t| <= K/2, on plain
+/// f64 without a branch or an argument reduction, for the slice kernels (the conformal square
+/// -> disc): [`sncndn_core`]'s theta quotients with z = pi t/(2K), |z| <= pi/4, so
+/// [`fm::sin_cos_pio4`] needs no reduction, and sn, cn, dn share their denominator D:
+/// with sn = s P_sn/D, cn = c P_cn/D, dn = P_dn/D, slh = s P_sn P_dn R and sn^2/cn = s^2 P_sn^2 R
+/// with R = 1/(D c P_cn), one division where the quotients take five (cn > 0 here). The
+/// signs come out right without a branch (s odd; c, the P and D even). Within a few ulp of
+/// the generic code (tests of the conformal kernel in batch/special.rs).
+#[inline(always)]
+pub(crate) fn slh_quarter(t: f64) -> (f64, f64) {
+    let (s, c) = fm::sin_cos_pio4(t * PI_2K);
+    let sigma = s * s;
+    let p_sn = s * poly3(sigma, &TH_SN);
+    let r = 1.0 / (poly3(sigma, &TH_DEN) * (c * poly3(sigma, &TH_CN)));
+    let g = p_sn * p_sn * r;
+    (p_sn * poly3(sigma, &TH_DN) * r, 1.0 + 0.5 * (g * g))
 }
 
 /// The Jacobi elliptic functions (sn u, cn u, dn u) for m = 1/2 and real u.

@@ -233,6 +233,26 @@ pub fn elliptical_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
     (u, v, inside & !(u * u + v * v <= 1.0))
 }
 
+/// `disc/conformal` square -> disc for any point, branch-free: the generic
+/// [`crate::disc_square::conformal::square_to_disc`],
+/// `u = slh(p) slh'(q) / (1 + slh(p)^2 slh(q)^2)`, `v = slh(q) slh'(p) / (...)` with p = Kx/2,
+/// q = Ky/2, through [`crate::elliptic::slh_quarter`] (|p|, |q| <= K/2: no reduction, one
+/// division each) and one division for the common denominator; NaN outside the closed square,
+/// and a flag at the corners (the generic code puts them exactly on 1/sqrt 2) and where
+/// rounding left the disc. Within a few ulp of the generic code.
+#[inline(always)]
+pub fn conformal_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
+    let half_k = 0.5 * crate::elliptic::K;
+    let (hp, dp) = crate::elliptic::slh_quarter(x * half_k);
+    let (hq, dq) = crate::elliptic::slh_quarter(y * half_k);
+    let r = 1.0 / (1.0 + (hp * hp) * (hq * hq));
+    let (u, v) = (hp * dq * r, hq * dp * r);
+    let inside = x.abs() <= 1.0 && y.abs() <= 1.0;
+    let (u, v) = nan_unless(inside, u, v);
+    let corner = x.abs() == 1.0 && y.abs() == 1.0;
+    (u, v, inside & (corner | !(u * u + v * v <= 1.0)))
+}
+
 #[cfg(test)]
 pub(super) mod tests {
     use super::*;
@@ -459,6 +479,7 @@ mod disc_kernel_tests {
             check(spec, true, &disc);
             check(spec, false, &square);
         }
+        check("disc/conformal", false, &square);
     }
 
     /// The rim next to a corner goes exactly onto the border (the flagged second pass), as in the
@@ -514,7 +535,7 @@ mod disc_kernel_tests {
             }
             out
         };
-        for spec in ["disc/squircle", "disc/elliptical", "disc/shirley"] {
+        for spec in ["disc/squircle", "disc/elliptical", "disc/shirley", "disc/conformal"] {
             let (fast, base) = (run(spec, true), run(spec, false));
             crate::batch::simd::set_enabled(true);
             assert!(fast == base, "{spec}: the AVX2 copy differs from the baseline");
