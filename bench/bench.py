@@ -564,10 +564,33 @@ def write_report(path: Path, data: dict):
       "The golden tests (1e-12 of mpmath) and the property tests run on the kernels.")
     w("- `disc/METHOD` loops are specialised per method (the method a constant inside the loop), so the small "
       "methods inline into straight-line code; the elliptical inverse vectorises.")
-    w("- Run-time CPU dispatch (AVX2+FMA, AVX-512) was measured by building the whole crate with "
-      "`-C target-cpu=x86-64-v3` and `x86-64-v4`: no gain on these kernels (within noise, some rows slower), "
-      "since what does not vectorise under SSE2 does not under AVX either; so the wheel stays baseline x86-64 and "
-      "no dispatch crate was added.")
+    w("- Branch-free main passes: `disc/shirley`, `disc/squircle`, `disc/elliptical` both ways, the "
+      "`disc/conformal` inverse and the plain sphere/hemisphere <-> disc maps (batch/special.rs, batch/sphere.rs) "
+      "compute every point with selects instead of branches, so the loops vectorise, and flag the rare points "
+      "(next to a corner, the rim, a pole, huge or non-finite input, a rounding that left the domain) for a second "
+      "pass through the generic code; the unit tests hold each to the generic code within a few ulp over millions "
+      "of points and the seams.")
+    w("- Run-time CPU dispatch: those loops are compiled twice, for baseline x86-64 and for AVX2 + FMA, and the "
+      "copy is chosen when the CPU has it (`is_x86_feature_detected!`, no dependency; "
+      "`sds::batch::simd::set_enabled(false)` or the kernels benchmark's `--no-simd` turns it off). The copy does "
+      "the same IEEE operations in wider registers (Rust never contracts `a * b + c` into an FMA by itself), so "
+      "the results are the same to the bit, which a unit test checks. One wheel is then fast on both kinds of "
+      "CPU. Where a loop does not vectorise (the generic code), the AVX2 copy gains nothing, which is why the "
+      "earlier whole-crate `-C target-cpu=x86-64-v3` trial found no gain.")
+    base = {(r["spec"], r["dir"], r["dtype"]): r["mpts"] for r in data.get("rust_baseline", [])
+            if r["threads"] == 1 and r["n"] == block}
+    if base:
+        w("")
+        w(f"The dispatch, one thread, a {block}-point block, Mpts/s (the two runs are separate, minutes apart):")
+        w("")
+        w("| mapping | dir | f64 baseline loops | f64 with AVX2 copies | gain | f32 baseline | f32 AVX2 | gain |")
+        w("|---|---|---|---|---|---|---|---|")
+        for spec in data["specs"]:
+            for d in ("forward", "inverse"):
+                b64, b32 = base.get((spec, d, "f64")), base.get((spec, d, "f32"))
+                f64_, f32_ = byk.get((spec, d, "f64", 1, block)), byk.get((spec, d, "f32", 1, block))
+                w(f"| {spec} | {d[:3]} | {fmt(b64)} | {fmt(f64_)} | {rx(ratio(f64_, b64))} | {fmt(b32)} | {fmt(f32_)} | {rx(ratio(f32_, b32))} |")
+        w("")
     w("- f32 is computed in f64 and rounded once (correctly rounded to about 1 ulp of the f64 result); it is "
       "not faster than f64 here because the work is the same f64 arithmetic plus the conversions.")
     w("")
@@ -607,6 +630,8 @@ def main():
     step = lambda s: print(f"bench: {s} (load {load()})", file=sys.stderr, flush=True)  # noqa: E731
     step("Rust kernels")
     data["rust"] = run_rust(a.specs, a.quick)
+    step("Rust kernels, baseline loops only (--no-simd)")
+    data["rust_baseline"] = run_rust(a.specs, True, ["--no-simd", "--n", "16384"])
     if a.paper_bin:
         step("the paper's code")
         data["paper_measured"] = run_paper(a.paper_bin)
