@@ -238,11 +238,33 @@ pub mod simd {
         OFF.store(!on, Ordering::Relaxed);
     }
 
+    #[cfg(test)]
+    thread_local! {
+        /// This thread runs the baseline loops even where the CPU has AVX2: for the tests that
+        /// compare the two copies on one thread (calls below the parallel threshold run on the
+        /// caller's thread), without the process-wide switch that other tests share.
+        pub(crate) static BASELINE: core::cell::Cell<bool> = const { core::cell::Cell::new(false) };
+    }
+
+    #[cfg(test)]
+    fn baseline_here() -> bool {
+        BASELINE.with(|b| b.get())
+    }
+
+    #[cfg(not(test))]
+    #[inline(always)]
+    fn baseline_here() -> bool {
+        false
+    }
+
     /// Do the kernels run their AVX2 + FMA copies (the CPU has both, and they are not turned off)?
     pub fn avx2() -> bool {
         #[cfg(target_arch = "x86_64")]
         {
-            !OFF.load(Ordering::Relaxed) && std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+            !OFF.load(Ordering::Relaxed)
+                && !baseline_here()
+                && std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
