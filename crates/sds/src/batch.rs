@@ -30,8 +30,7 @@ use rayon::prelude::*;
 use crate::domain::{in_disc, in_square};
 use fastmath::Fast;
 use crate::disc_square::Method;
-use crate::mapping::{Domain, Layout, Mapping, RIM_BAND, RIM_BAND_F32};
-use crate::sphere_disc::Projection;
+use crate::mapping::{Domain, Layout, Mapping, RIM_BAND_F32};
 
 /// Calls with fewer points run on the calling thread.
 pub const PARALLEL_THRESHOLD: usize = 1 << 15;
@@ -305,35 +304,121 @@ pub mod simd {
 macro_rules! with_disc_fast {
     (forward $m:expr, $f:ident => $body:expr; else $other:expr) => {
         match $m {
-            Method::Shirley => {
-                let $f = |u: f64, v: f64| {
-                    let (x, y) = special::shirley_disc_to_square_or_nan(u, v);
-                    (x, y, false)
-                };
-                $body
-            }
-            Method::Squircle => { let $f = special::squircle_disc_to_square; $body }
-            Method::Elliptical => { let $f = special::elliptical_disc_to_square; $body }
+            Method::Shirley => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::shirley_disc_to_square_flagged(p, q)); $body }
+            Method::Squircle => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::squircle_disc_to_square(p, q)); $body }
+            Method::Elliptical => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::elliptical_disc_to_square(p, q)); $body }
             Method::Stretch | Method::Conformal => $other,
         }
     };
     (inverse $m:expr, $f:ident => $body:expr; else $other:expr) => {
         match $m {
-            Method::Shirley => {
-                // flagged: the rare point that sin^2 + cos^2 rounding left outside the disc
-                let $f = |x: f64, y: f64| {
-                    let (u, v) = special::shirley_square_to_disc_or_nan(x, y);
-                    (u, v, !in_disc(u, v) & in_square(x, y))
-                };
-                $body
-            }
-            Method::Squircle => { let $f = special::squircle_square_to_disc; $body }
-            Method::Elliptical => { let $f = special::elliptical_square_to_disc; $body }
-            Method::Conformal => { let $f = special::conformal_square_to_disc; $body }
+            Method::Shirley => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::shirley_square_to_disc_flagged(p, q)); $body }
+            Method::Squircle => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::squircle_square_to_disc(p, q)); $body }
+            Method::Elliptical => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::elliptical_square_to_disc(p, q)); $body }
+            Method::Conformal => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::conformal_square_to_disc(p, q)); $body }
             Method::Stretch => $other,
         }
     };
 }
+
+/// `$body` with `$r` bound to the branch-free hemisphere radius r(theta) of projection `$p` and
+/// `$t` to its colatitude theta(r), clamped to [0, pi/2]: operation for operation
+/// `Projection::hemisphere_radius` and `hemisphere_colatitude` on [`Fast`] (their `scale(c)` a
+/// product by c; fastmath's atan x is atan2(x, 1), asin x is atan2(x, sqrt((1 - x)(1 + x))),
+/// tan x is sin x / cos x), with the branch-free elementary functions of [`fastmath`].
+macro_rules! with_hemisphere {
+    ($p:expr, $r:ident, $t:ident => $body:expr) => {{
+        use core::f64::consts::{FRAC_PI_2, PI, SQRT_2};
+        use $crate::batch::hemi::{atan, atan2, inlined, sin, tan, upto};
+        match $p {
+            Projection::Lambert => {
+                let $r = inlined(#[inline(always)] |t: f64| sin(t * 0.5) * SQRT_2);
+                // 2 asin(r / sqrt2); r <= 1, so the argument is below 1
+                let $t = inlined(#[inline(always)] |r: f64| {
+                    let x = r * (1.0 / SQRT_2);
+                    upto(atan2(x, ((1.0 - x) * (1.0 + x)).sqrt()) * 2.0)
+                });
+                $body
+            }
+            Projection::Stereographic => {
+                let $r = inlined(#[inline(always)] |t: f64| tan(t * 0.5));
+                let $t = inlined(#[inline(always)] |r: f64| upto(atan(r) * 2.0));
+                $body
+            }
+            Projection::HarmonicMean => {
+                let $r = inlined(#[inline(always)] |t: f64| tan(t * 0.25) * (1.0 + SQRT_2));
+                let $t = inlined(#[inline(always)] |r: f64| upto(atan(r * (SQRT_2 - 1.0)) * 4.0));
+                $body
+            }
+            Projection::Mixture { beta } => {
+                let k = (1.0 + beta).sqrt();
+                let $r = inlined(#[inline(always)] move |t: f64| {
+                    let t = tan(t * 0.5);
+                    (t * k) / (1.0 + (t * t) * beta).sqrt()
+                });
+                let $t = inlined(#[inline(always)] move |r: f64| {
+                    let one_minus_r2 = (1.0 - r) * (1.0 + r);
+                    upto(atan(r / (1.0 + one_minus_r2 * beta).sqrt()) * 2.0)
+                });
+                $body
+            }
+            Projection::Equidistant => {
+                let $r = inlined(#[inline(always)] |t: f64| t * (2.0 / PI));
+                let $t = inlined(#[inline(always)] |r: f64| upto(r * FRAC_PI_2));
+                $body
+            }
+        }
+    }};
+}
+
+/// The pieces of [`with_hemisphere!`]: fastmath's functions without their libm fallback, as
+/// functions (inlined for certain; closures in a `let` may be left as calls in the loop).
+pub(crate) mod hemi {
+    use super::fastmath::{atan2_nofallback, sin_cos_nofallback};
+
+    /// The closure itself: an argument position, where the closure can carry `#[inline(always)]`
+    /// (a function item or a closure bound by `let` may stay a call in a large loop body).
+    #[inline(always)]
+    pub(crate) fn inlined<F: Fn(f64) -> f64>(f: F) -> F {
+        f
+    }
+
+    /// [`inlined`] for the two-argument main passes.
+    #[inline(always)]
+    pub(crate) fn inlined2<F: Fn(f64, f64) -> (f64, f64, bool)>(f: F) -> F {
+        f
+    }
+    #[inline(always)]
+    pub(crate) fn sin(x: f64) -> f64 {
+        sin_cos_nofallback(x).0
+    }
+    /// sin / cos, as fastmath's tan.
+    #[inline(always)]
+    pub(crate) fn tan(x: f64) -> f64 {
+        let (s, c) = sin_cos_nofallback(x);
+        s / c
+    }
+    #[inline(always)]
+    pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+        atan2_nofallback(y, x)
+    }
+    /// atan x = atan2(x, 1), as fastmath's atan.
+    #[inline(always)]
+    pub(crate) fn atan(x: f64) -> f64 {
+        atan2_nofallback(x, 1.0)
+    }
+    /// A hemisphere colatitude kept within pi/2 (`hemisphere_colatitude`'s clamp).
+    #[inline(always)]
+    pub(crate) fn upto(theta: f64) -> f64 {
+        if theta > core::f64::consts::FRAC_PI_2 {
+            core::f64::consts::FRAC_PI_2
+        } else {
+            theta
+        }
+    }
+}
+
+mod quincuncial;
 
 /// `$body` with `$k` bound to the method `$m` as a constant, one copy per method: the loop inside
 /// then has no dispatch left, and the small methods' loops become straight-line code.
@@ -359,14 +444,8 @@ impl Mapping {
             return with_disc_fast!(forward m, fast => run2_two_pass(a, b, oa, ob, fast, |u, v| disc_forward(m, u, v));
                 else per_method!(m, K => run2(a, b, oa, ob, |u, v| disc_forward(K, u, v))));
         }
-        if let Layout::Quincuncial(Projection::Lambert, Method::Shirley) = self.layout {
-            return run2(a, b, oa, ob, |lon, lat| {
-                let (lon, lat) = sphere_in(lon, lat, degrees);
-                match self.forward_centre(Fast(lon), Fast(lat), RIM_BAND) {
-                    Some((Fast(lon), Fast(lat))) => special::quincuncial_lambert_shirley_forward(lon, lat),
-                    None => (f64::NAN, f64::NAN),
-                }
-            });
+        if let Some(done) = quincuncial::forward_f64(self, a, b, oa, ob, degrees) {
+            return done;
         }
         if let Some(done) = sphere::forward_f64(self, a, b, oa, ob, degrees) {
             return done;
@@ -387,15 +466,8 @@ impl Mapping {
             return with_disc_fast!(inverse m, fast => run2_two_pass(a, b, oa, ob, fast, |x, y| disc_inverse(m, x, y));
                 else per_method!(m, K => run2(a, b, oa, ob, |x, y| disc_inverse(K, x, y))));
         }
-        if let Layout::Quincuncial(Projection::Lambert, Method::Shirley) = self.layout {
-            return run2(a, b, oa, ob, |x, y| {
-                if !crate::domain::in_square(x, y) {
-                    return (f64::NAN, f64::NAN);
-                }
-                let (lon, lat) = special::quincuncial_lambert_shirley_inverse(x, y);
-                let (Fast(lon), Fast(lat)) = self.from_centre(Fast(lon), Fast(lat));
-                sphere_out(lon, lat, degrees)
-            });
+        if let Some(done) = quincuncial::inverse_f64(self, a, b, oa, ob, degrees) {
+            return done;
         }
         if let Some(done) = sphere::inverse_f64(self, a, b, oa, ob, degrees) {
             return done;

@@ -7,12 +7,9 @@
 
 use core::f64::consts::PI;
 
-use super::fastmath::{atan_ratio, mask, pick, reduce_odd_pio4, sin_cos_pio4, Fast, PIO4_HI, PIO4_LO};
+use super::fastmath::{atan_ratio, mask, pick, sin_cos_pio4};
 use crate::disc_square::elliptical::{self, NEAR_CORNER_SUM};
 use crate::disc_square::squircle::{NEAR_CORNER, RIM_ULPS};
-use crate::domain::clamp_square;
-use crate::layout::quincuncial::{diamond_to_square, fold, in_diamond, square_to_diamond};
-use crate::sphere_disc::{colatitude_of, latitude_of, Projection};
 
 /// Shirley-Chiu disc -> square ([`crate::disc_square::shirley::disc_to_square`]) for a point of
 /// the closed disc. Both pieces written as one: with (p, q) = (v, |u|) on the piece |u| >= |v|
@@ -69,70 +66,19 @@ pub fn shirley_square_to_disc_or_nan(x: f64, y: f64) -> (f64, f64) {
     (pick(out, f64::NAN, u), pick(out, f64::NAN, v))
 }
 
-/// `quincuncial/lambert/shirley` forward from the centre frame (lon, lat), |lat| <= pi/2: the
-/// composition of [`crate::Mapping::forward`] with its sine, cosine, hypot and atan cancelled.
-///
-/// The generic chain on the folded hemisphere: r = sqrt2 sin(theta/2), the disc point
-/// (u, v) = r (sin l, -cos l) with l = lon + pi/4, i.e. polar angle phi = l - pi/2 = lon - pi/4
-/// and radius r; then Shirley-Chiu, whose square radius is r and whose side coordinate is
-/// (4/pi) r atan(tan(phi - k pi/2)) = (4/pi) r d with phi = k pi/2 + d, |d| <= pi/4 (k the side
-/// facing the point: east, north, west, south). So with lon = (2k + 1) pi/4 + d
-/// ([`reduce_odd_pio4`]) and w = (4/pi) r d, the hemisphere square point is the side-0 point
-/// (r, w) turned k quarter turns: (r, w), (-w, r), (-r, -w), (w, -r). The rest (diamond, fold,
-/// clamp) is the generic code.
+/// [`shirley_disc_to_square_or_nan`] as a main pass of `run2_two_pass`: nothing to flag.
 #[inline(always)]
-pub fn quincuncial_lambert_shirley_forward(lon: f64, lat: f64) -> (f64, f64) {
-    let north = lat >= 0.0;
-    let lat = if north { lat } else { -lat };
-    let Fast(r) = Projection::Lambert.hemisphere_radius(colatitude_of(Fast(lat)));
-    let r = r.min(1.0);
-    let (k, d) = reduce_odd_pio4(lon);
-    let w = r * (d * (4.0 / PI));
-    // Quarter turns as sign flips: the rim coordinate is negative for k = 2, 3, the side one for
-    // k = 1, 2; the two trade places for odd k.
-    let rim = f64::from_bits(r.to_bits() ^ ((k & 2) << 62));
-    let side = f64::from_bits(w.to_bits() ^ (((k + 1) & 2) << 62));
-    let (sx, sy) = if k & 1 == 0 { (rim, side) } else { (side, rim) };
-    let (x, y) = square_to_diamond(sx, sy);
-    let (x, y) = if north { (x, y) } else { fold(x, y) };
-    clamp_square(x, y)
+pub fn shirley_disc_to_square_flagged(u: f64, v: f64) -> (f64, f64, bool) {
+    let (x, y) = shirley_disc_to_square_or_nan(u, v);
+    (x, y, false)
 }
 
-/// (m pi/4) in two parts for the four sides' longitude offsets m = 1, -3, 3, -1 (see below).
-const SIDE_LON: [(f64, f64); 4] = [
-    (0.7853981633974483, 3.061616997868383e-17),
-    (-2.356194490192345, -9.184850993605148e-17),
-    (2.356194490192345, 9.184850993605148e-17),
-    (-0.7853981633974483, -3.061616997868383e-17),
-];
-
-/// `quincuncial/lambert/shirley` inverse, a point of the closed square -> (lon, lat) in the
-/// centre frame (then [`crate::Mapping`]'s `from_centre`): the composition of
-/// [`crate::Mapping::inverse`] with its sine, cosine, hypot and atan2 cancelled.
-///
-/// The generic chain takes the hemisphere square point (sx, sy) through Shirley-Chiu to the disc
-/// point of radius max(|sx|, |sy|) and polar angle phi = alpha (east side, sx >= |sy|),
-/// pi - alpha (west), pi/2 - beta (north, sy > |sx|), -pi/2 + beta (south), with
-/// alpha = (pi/4) sy/|sx| and beta = (pi/4) sx/|sy|, and then recovers lon = phi + pi/2 (the
-/// disc's lon = atan2(u, -v)) and subtracts pi/4: lon = (pi/4)(m + s t) with t the side's
-/// ratio and (m, s) = (1, 1), (-3, -1) (5pi/4 - alpha, wrapped), (3, -1), (-1, 1). The radius gives
-/// the latitude through the generic Lambert code.
+/// [`shirley_square_to_disc_or_nan`] as a main pass of `run2_two_pass`: flagged, the rare point
+/// that the rounding of sin^2 + cos^2 left outside the disc (the generic code clamps it).
 #[inline(always)]
-pub fn quincuncial_lambert_shirley_inverse(a: f64, b: f64) -> (f64, f64) {
-    let north = in_diamond(a, b);
-    let (x, y) = if north { (a, b) } else { fold(a, b) };
-    let (sx, sy) = diamond_to_square(x, y);
-    let (sx, sy) = clamp_square(sx, sy);
-    let (ax, ay) = (sx.abs(), sy.abs());
-    let flat = ax >= ay;
-    let (n, q) = if flat { (sy, ax) } else { (sx, ay) };
-    let t = if q == 0.0 { 0.0 } else { n / q };
-    let side = if flat { (sx < 0.0) as usize } else { 2 + (sy < 0.0) as usize };
-    let st = if side == 1 || side == 2 { -t } else { t };
-    let (hi, lo) = SIDE_LON[side];
-    let lon = hi + (st * PIO4_HI + (lo + st * PIO4_LO));
-    let Fast(lat) = latitude_of(Projection::Lambert.hemisphere_colatitude(Fast(q)));
-    (lon, if north { lat } else { -lat })
+pub fn shirley_square_to_disc_flagged(x: f64, y: f64) -> (f64, f64, bool) {
+    let (u, v) = shirley_square_to_disc_or_nan(x, y);
+    (u, v, !crate::domain::in_disc(u, v) & crate::domain::in_square(x, y))
 }
 
 // --- squircle and elliptical: the main pass and its flag ------------------------------------------
@@ -258,7 +204,7 @@ pub(super) mod tests {
     use super::*;
     use crate::disc_square::shirley;
 
-    pub(super) struct Lcg(pub u64);
+    pub(crate) struct Lcg(pub u64);
     impl Lcg {
         pub fn unit(&mut self) -> f64 {
             self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -267,7 +213,7 @@ pub(super) mod tests {
     }
 
     /// |got - want| in units of 2^-52 of max(|want|, floor): a few ulp of the output's scale.
-    pub(super) fn err(got: f64, want: f64, floor: f64) -> f64 {
+    pub(crate) fn err(got: f64, want: f64, floor: f64) -> f64 {
         if got.to_bits() == want.to_bits() {
             return 0.0;
         }
@@ -330,71 +276,6 @@ pub(super) mod tests {
             if a == 0.0 || b == 0.0 {
                 assert_eq!((u.to_bits(), v.to_bits()), (a.to_bits(), b.to_bits()), "({x}, {y})");
             }
-        }
-    }
-
-    /// Sphere points: uniform, and the seams: poles, equator, the meridians and diagonals of the
-    /// hemisphere squares (lon = m pi/4), each nudged by a few ulp, signed zeros.
-    fn sphere_points(n: usize) -> Vec<(f64, f64)> {
-        let mut g = Lcg(31);
-        let mut v: Vec<(f64, f64)> = (0..n).map(|_| (PI * (2.0 * g.unit() - 1.0), (2.0 * g.unit() - 1.0).asin())).collect();
-        let h = core::f64::consts::FRAC_PI_2;
-        for m in -8..=8 {
-            let l = m as f64 * core::f64::consts::FRAC_PI_4;
-            for k in -3i64..=3 {
-                let l = if l == 0.0 { k as f64 * 1e-300 } else { f64::from_bits((l.to_bits() as i64 + k) as u64) };
-                for _ in 0..200 {
-                    v.push((l, (2.0 * g.unit() - 1.0).asin()));
-                }
-                v.extend([(l, 0.0), (l, -0.0), (l, h), (l, -h), (l, 1e-300), (l, -1e-300), (l, h - 1e-15), (l, 1e-15 - h)]);
-            }
-        }
-        v
-    }
-
-    #[test]
-    fn quincuncial_forward_matches_the_generic_code() {
-        let m = crate::spec::parse("quincuncial/lambert/shirley").unwrap();
-        for (lon, lat) in sphere_points(2_000_000) {
-            let (x, y) = quincuncial_lambert_shirley_forward(lon, lat);
-            let (a, b) = m.forward(lon, lat);
-            let mut e = err(x, a, 1.0).max(err(y, b, 1.0));
-            // The antimeridian of the southern hemisphere is the square's border, each point
-            // twice, (x, +-1) = (-x, +-1) and (+-1, y) = (+-1, -y): an input on it may come out
-            // as either copy, by the rounding of the side it is taken to lie on.
-            if b.abs() == 1.0 {
-                e = e.min(err(x, -a, 1.0).max(err(y, b, 1.0)));
-            }
-            if a.abs() == 1.0 {
-                e = e.min(err(x, a, 1.0).max(err(y, -b, 1.0)));
-            }
-            assert!(e <= 4.0, "({lon}, {lat}): ({x}, {y}) vs ({a}, {b}), {e}");
-            assert!(x.abs() <= 1.0 && y.abs() <= 1.0);
-        }
-    }
-
-    #[test]
-    fn quincuncial_inverse_matches_the_generic_code() {
-        let m = crate::spec::parse("quincuncial/lambert/shirley").unwrap();
-        let mut g = Lcg(41);
-        let mut pts: Vec<(f64, f64)> = (0..2_000_000).map(|_| (2.0 * g.unit() - 1.0, 2.0 * g.unit() - 1.0)).collect();
-        // the diamond's edges (the equator), its diagonals and axes, the corners and the centre
-        for _ in 0..20_000 {
-            let a = 2.0 * g.unit() - 1.0;
-            let b = 1.0 - a.abs();
-            pts.extend([(a, b), (a, -b), (a, 0.0), (0.0, a), (a, a), (a, -a), (1.0, a), (a, -1.0), (-0.0, a), (a, -0.0)]);
-        }
-        pts.extend([(0.0, 0.0), (-0.0, -0.0), (1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0), (1.0, 0.0), (0.0, -1.0)]);
-        for (x, y) in pts {
-            let (lon, lat) = quincuncial_lambert_shirley_inverse(x, y);
-            let (Fast(lon), Fast(lat)) = m.from_centre(Fast(lon), Fast(lat));
-            let (a, b) = m.inverse(x, y);
-            // longitudes to a few ulp of pi, and the same where the generic code wraps to +-pi
-            let d = (lon - a).abs();
-            let dl = d.min((d - 2.0 * PI).abs());
-            let e = (dl / (PI * f64::EPSILON)).max(err(lat, b, 1.0));
-            assert!(e <= 4.0, "({x}, {y}): ({lon}, {lat}) vs ({a}, {b}), {e}");
-            assert!(lon > -PI && lon <= PI && lat.abs() <= core::f64::consts::FRAC_PI_2);
         }
     }
 }
