@@ -30,6 +30,7 @@ use rayon::prelude::*;
 use crate::domain::{in_disc, in_square};
 use fastmath::Fast;
 use crate::disc_square::Method;
+use crate::layout::aspect::Aspect;
 use crate::mapping::{Domain, Layout, Mapping, RIM_BAND_F32};
 
 /// Calls with fewer points run on the calling thread.
@@ -297,6 +298,31 @@ pub mod simd {
     }
 }
 
+/// An f32 kernel through an f64 one, a chunk at a time: the points widened by `widen` into f64
+/// buffers, `kernel` on them (one chunk: below the parallel threshold, so on this thread), the
+/// results rounded by `narrow`. The chunks run in parallel above the threshold as every kernel.
+fn via_f64<W, K, N>(a: &[f32], b: &[f32], oa: &mut [f32], ob: &mut [f32], widen: W, kernel: K, narrow: N) -> Result<(), LengthMismatch>
+where
+    W: Fn(f32, f32) -> (f64, f64) + Sync,
+    K: Fn(&[f64], &[f64], &mut [f64], &mut [f64]) + Sync,
+    N: Fn(f64, f64) -> (f32, f32) + Sync,
+{
+    run2_chunks(a, b, oa, ob, |a, b, oa, ob| {
+        let n = a.len();
+        let mut buf = vec![0.0f64; 4 * n];
+        let (wa, rest) = buf.split_at_mut(n);
+        let (wb, rest) = rest.split_at_mut(n);
+        let (xa, xb) = rest.split_at_mut(n);
+        for (((&p, &q), u), v) in a.iter().zip(b).zip(wa.iter_mut()).zip(wb.iter_mut()) {
+            (*u, *v) = widen(p, q);
+        }
+        kernel(wa, wb, xa, xb);
+        for (((&p, &q), x), y) in xa.iter().zip(xb.iter()).zip(oa.iter_mut()).zip(ob.iter_mut()) {
+            (*x, *y) = narrow(p, q);
+        }
+    })
+}
+
 /// `$body` with `$f` bound to the branch-free main pass of `disc/METHOD` ([`run2_two_pass`]) in
 /// the direction named, for the methods that have one (a function item or closure, so that it
 /// inlines into the loop): the value, NaN outside the domain, and whether the point needs the
@@ -502,6 +528,13 @@ impl Mapping {
         }
         let disc_out = self.codomain() == Domain::Disc;
         let spherical = self.domain().is_spherical();
+        if spherical && !matches!(self.aspect, Aspect::Oblique(_)) {
+            // Without a rotation the f32 rim band changes nothing: the f64 kernels (the
+            // specialised ones where there are) on the widened points, rounded once.
+            return via_f64(a, b, oa, ob, |p, q| sphere_in_f32(p, q, degrees), |a, b, oa, ob| {
+                let _ = self.forward_f64(a, b, oa, ob, false);
+            }, |x, y| if disc_out { disc_f32(x, y) } else { (x as f32, y as f32) });
+        }
         run2(a, b, oa, ob, |p, q| {
             let (p, q) = if spherical { sphere_in_f32(p, q, degrees) } else { (p as f64, q as f64) };
             let (Fast(x), Fast(y)) = self.forward_rim_band(Fast(p), Fast(q), RIM_BAND_F32);
@@ -535,6 +568,13 @@ impl Mapping {
         }
         let disc_out = self.domain() == Domain::Disc;
         let spherical = self.domain().is_spherical();
+        if spherical {
+            // The f64 kernels (the specialised ones where there are) on the widened points,
+            // rounded once.
+            return via_f64(a, b, oa, ob, |x, y| (x as f64, y as f64), |a, b, oa, ob| {
+                let _ = self.inverse_f64(a, b, oa, ob, degrees);
+            }, |p, q| (lon_f32(p, degrees), q as f32));
+        }
         run2(a, b, oa, ob, |x, y| {
             let (p, q) = fast_inverse(self, x as f64, y as f64);
             if spherical {
