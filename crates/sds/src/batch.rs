@@ -333,7 +333,8 @@ macro_rules! with_disc_fast {
             Method::Shirley => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::shirley_disc_to_square_flagged(p, q)); $body }
             Method::Squircle => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::squircle_disc_to_square(p, q)); $body }
             Method::Elliptical => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::elliptical_disc_to_square(p, q)); $body }
-            Method::Stretch | Method::Conformal => $other,
+            Method::Conformal => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::conformal_disc_to_square(p, q)); $body }
+            Method::Stretch => $other,
         }
     };
     (inverse $m:expr, $f:ident => $body:expr; else $other:expr) => {

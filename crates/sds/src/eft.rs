@@ -21,7 +21,7 @@ pub fn two_prod_err(a: f64, b: f64, p: f64) -> f64 {
 
 /// `1 - u^2 - v^2` for a point of the closed disc, to a few ulps of the result even where it is
 /// tiny (next to the rim), computed from the exact squares.
-#[inline]
+#[inline(always)]
 pub fn one_minus_norm2(u: f64, v: f64) -> f64 {
     let (pu, pv) = (u * u, v * v);
     let (eu, ev) = (two_prod_err(u, u, pu), two_prod_err(v, v, pv));

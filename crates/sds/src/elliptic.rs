@@ -233,6 +233,62 @@ fn rf_complex_core<T: Real>(args: [Complex<T>; 3], roots: [Complex<T>; 3]) -> Co
     rf_series(xz - yy * yy, xz * yy, a)
 }
 
+/// [`Complex::sqrt`] on plain f64 without a branch, for the slice kernels: the same operations
+/// (t = sqrt((r + |re|)/2) is what both of its cases compute, r - re being r + |re| for re < 0),
+/// the cases a select; and whether [`Complex::abs`] would have taken hypot (the squares out of
+/// [1e-290, 1e290]), where the caller must redo the point with the generic code.
+#[inline(always)]
+pub(crate) fn csqrt_select(z: Complex<f64>) -> (Complex<f64>, bool) {
+    let (a, b) = (z.re, z.im);
+    let n = a * a + b * b;
+    let off = !(n > 1e-290 && n < 1e290);
+    let r = n.sqrt();
+    let t = ((r + a.abs()) * 0.5).sqrt();
+    let q = b / (t * 2.0);
+    let east = a >= 0.0;
+    let re = if east { t } else { q.abs() };
+    let im = if east { if t == 0.0 { b } else { q } } else { t.copysign(b) };
+    (Complex::new(re, im), off)
+}
+
+/// [`rf_complex_core`] on plain f64 with [`csqrt_select`]: the same operations, no branch; the
+/// flag says a square root's modulus needed hypot (redo the point with the generic code).
+#[inline(always)]
+pub(crate) fn rf_complex_select(args: [Complex<f64>; 3], roots: [Complex<f64>; 3]) -> (Complex<f64>, bool) {
+    let [x0, y0, z0] = args;
+    let a0 = {
+        let s = (x0 + z0) + y0;
+        Complex::new(s.re / 3.0, s.im / 3.0)
+    };
+    let (mut x, mut y, mut z, mut a) = (x0, y0, z0, a0);
+    let [mut sx, mut sy, mut sz] = roots;
+    let mut off = false;
+    for step in 0..RF_STEPS {
+        if step > 0 {
+            let (rx, ox) = csqrt_select(x);
+            let (ry, oy) = csqrt_select(y);
+            let (rz, oz) = csqrt_select(z);
+            (sx, sy, sz) = (rx, ry, rz);
+            off |= ox | oy | oz;
+        }
+        let lam = sx * sy + sy * sz + sz * sx;
+        a = (a + lam).scale(0.25);
+        x = (x + lam).scale(0.25);
+        y = (y + lam).scale(0.25);
+        z = (z + lam).scale(0.25);
+    }
+    let f = 0.25f64.powi(RF_STEPS as i32);
+    let xx = (a0 - x0).scale(f) / a;
+    let zz = (a0 - z0).scale(f) / a;
+    let yy = -(xx + zz);
+    let xz = xx * zz;
+    let (e2, e3) = (xz - yy * yy, xz * yy);
+    let one = Complex::cst(1.0, 0.0);
+    let s = one + e2 * (e2.scale(1.0 / 24.0) - e3.scale(3.0 / 44.0) - Complex::cst(0.1, 0.0)) + e3.scale(1.0 / 14.0);
+    let (root_a, oa) = csqrt_select(a);
+    (s / root_a, off | oa)
+}
+
 /// Carlson's series, truncated after the fifth-order terms:
 /// `(1 - E2/10 + E3/14 + E2^2/24 - 3 E2 E3/44) / sqrt(A)`.
 #[inline(always)]

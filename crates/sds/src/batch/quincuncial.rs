@@ -269,11 +269,19 @@ mod tests {
         let (mut x, mut y) = (vec![0.0; lon.len()], vec![0.0; lon.len()]);
         m.forward_f64(&lon, &lat, &mut x, &mut y, degrees).unwrap();
         let mut worst = 0.0f64;
-        // The conformal forward has no kernel here (the generic code runs): not compared, as
-        // at the hemisphere square's corners its square-root singularity turns the kernels' and
-        // the libm's ulp differences into 1e-8.
-        let forward_specialised = !spec.ends_with("/conformal");
-        for i in 0..if forward_specialised { lon.len() } else { 0 } {
+        // The conformal forward: at the hemisphere square's corners its square-root singularity
+        // turns the kernels' and the libm's ulp differences (in sin and cos) into 1e-8, so it is
+        // held to the generic code on the kernels' own elementary functions instead, which its
+        // main pass reproduces to the bit.
+        if spec.ends_with("/conformal") {
+            for i in 0..lon.len() {
+                let (l, t) = if degrees { super::super::sphere_in(lon[i], lat[i], true) } else { (lon[i], lat[i]) };
+                let (a, b) = super::super::fast_forward(&m, l, t);
+                assert_eq!((x[i].to_bits(), y[i].to_bits()), (a.to_bits(), b.to_bits()), "{spec} ({}, {})", lon[i], lat[i]);
+            }
+        }
+        let vs_libm = !spec.ends_with("/conformal");
+        for i in 0..if vs_libm { lon.len() } else { 0 } {
             let (l, t) = if degrees { super::super::sphere_in(lon[i], lat[i], true) } else { (lon[i], lat[i]) };
             let (a, b) = m.forward(l, t);
             if a.is_nan() {

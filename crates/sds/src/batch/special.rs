@@ -199,6 +199,39 @@ pub fn conformal_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
     (u, v, inside & (corner | !(u * u + v * v <= 1.0)))
 }
 
+/// `disc/conformal` disc -> square for any point, branch-free:
+/// [`crate::disc_square::conformal::disc_to_square`]'s operations,
+/// `x + iy = (2/K) omega R_F(1 - i omega^2, 1, 1 + i omega^2)` for (|u|, |v|) with the signs
+/// put back, through [`crate::elliptic::rf_complex_select`] (R_F's complex square roots as
+/// selects), so the same bits; NaN outside the closed disc. Flagged for the generic code: the
+/// corners (exactly (+-1, +-1) there), the rim (within 8 ulp: the generic code may snap a
+/// result onto the border), and a square root whose modulus needed hypot.
+#[inline(always)]
+pub fn conformal_disc_to_square(u: f64, v: f64) -> (f64, f64, bool) {
+    use crate::elliptic::{rf_complex_select, two_prod_err, Complex};
+    let (a, b) = (u.abs(), v.abs());
+    // c = 1 - 2ab with ab's rounding error put back; past the corner by a rounding: 0
+    let p = a * b;
+    let e = two_prod_err(a, b, p);
+    let c = (1.0 - p * 2.0) - 2.0 * e;
+    let c = if c < 0.0 { 0.0 } else { c };
+    let d = (a - b) * (a + b);
+    let one = Complex::cst(1.0, 0.0);
+    let (x1, z1) = (Complex::new(2.0 - c, -d), Complex::new(c, d));
+    let (rx1, o1) = crate::elliptic::csqrt_select(x1);
+    let (rz1, o2) = crate::elliptic::csqrt_select(z1);
+    let (r, o3) = rf_complex_select([x1, one, z1], [rx1, one, rz1]);
+    let k = crate::disc_square::conformal::TWO_OVER_K;
+    let x = (a * r.re - b * r.im) * k;
+    let y = (a * r.im + b * r.re) * k;
+    let (x, y) = (pick(mask(u.is_sign_negative()), -x, x), pick(mask(v.is_sign_negative()), -y, y));
+    let inside = a * a + b * b <= 1.0;
+    let (x, y) = nan_unless(inside, clamp_unit(x), clamp_unit(y));
+    let corner = c == 0.0 && d == 0.0;
+    let rim = ((1.0 - a * a) - b * b).abs() <= 2.0 * RIM_ULPS;
+    (x, y, inside & (corner | rim | o1 | o2 | o3))
+}
+
 #[cfg(test)]
 pub(super) mod tests {
     use super::*;
@@ -361,6 +394,7 @@ mod disc_kernel_tests {
             check(spec, false, &square);
         }
         check("disc/conformal", false, &square);
+        check("disc/conformal", true, &disc);
     }
 
     /// The rim next to a corner goes exactly onto the border (the flagged second pass), as in the

@@ -88,7 +88,7 @@ use crate::elliptic::{carlson_rf_with_roots, sncndn, two_prod_err, Complex, K};
 use crate::real::Real;
 
 /// 2/K, correctly rounded.
-const TWO_OVER_K: f64 = 1.0787052023767587;
+pub(crate) const TWO_OVER_K: f64 = 1.0787052023767587;
 
 /// `t` with its value replaced by `v` and its derivatives kept (for snapping a value that is
 /// known exactly, such as a corner, to that exact value).
