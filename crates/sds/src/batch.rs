@@ -15,6 +15,18 @@
 //! fastmath.rs); the scalar API (`Mapping::forward::<f64>`) keeps the libm. The two agree to a few
 //! ulp, far inside every documented tolerance.
 //!
+//! Specialised kernels ([`run2_two_pass`]): where a mapping has a branch-free form of its main
+//! path, the loop computes every point with selects instead of branches (so it vectorises) and
+//! flags the rare points that need more (next to a square corner, on the rim, a pole, huge or
+//! non-finite input, a rounding that left the domain); a second pass runs the generic code on
+//! those. They are `disc/METHOD` both ways for shirley, squircle, elliptical and the conformal
+//! (special.rs), the plain sphere and hemisphere maps with the north pole at the centre
+//! (sphere.rs), and the quincuncial layout composed of the two (quincuncial.rs); f32 sphere maps
+//! run through the f64 kernels a chunk at a time. Each file's tests hold its kernels to the
+//! generic code: the sphere maps to the bit, the methods within a few ulp (they regroup
+//! divisions). The loops are compiled twice, for baseline x86-64 and for AVX2 + FMA, chosen at
+//! run time ([`simd`]); the two give the same bits.
+//!
 //! Threads: rayon's global pool, so `RAYON_NUM_THREADS` sets the number. One pool per process,
 //! shared by all its callers: per dask worker process set it to the cores that worker should use
 //! (its thread count), not 1 when it runs several tasks at once (see docs/BENCHMARKS.md).
