@@ -577,13 +577,19 @@ def write_report(path: Path, data: dict):
       "the results are the same to the bit, which a unit test checks. One wheel is then fast on both kinds of "
       "CPU. Where a loop does not vectorise (the generic code), the AVX2 copy gains nothing, which is why the "
       "earlier whole-crate `-C target-cpu=x86-64-v3` trial found no gain.")
+    w("- `disc/elliptical` is bound by its square roots (two a point inverse, four forward), which cost the same "
+      "per lane at every register width; on CPUs with AVX-512F it runs hand-written kernels "
+      "(crates/sds/src/batch/avx512.rs) whose square root is the 14-bit reciprocal estimate, two Newton steps and "
+      "one fused correction: correctly rounded on every one of 2^24 tested arguments (a unit test), and the "
+      "kernels give the baseline's bits (the dispatch test).")
     base = {(r["spec"], r["dir"], r["dtype"]): r["mpts"] for r in data.get("rust_baseline", [])
             if r["threads"] == 1 and r["n"] == block}
     if base:
         w("")
-        w(f"The dispatch, one thread, a {block}-point block, Mpts/s (the two runs are separate, minutes apart):")
+        w(f"The dispatch, one thread, a {block}-point block, Mpts/s (the two runs are separate, minutes apart; "
+          "*SIMD*: the AVX2 + FMA copies, and the AVX-512 kernels of `disc/elliptical` f64):")
         w("")
-        w("| mapping | dir | f64 baseline loops | f64 with AVX2 copies | gain | f32 baseline | f32 AVX2 | gain |")
+        w("| mapping | dir | f64 baseline loops | f64 SIMD | gain | f32 baseline | f32 SIMD | gain |")
         w("|---|---|---|---|---|---|---|---|")
         for spec in data["specs"]:
             for d in ("forward", "inverse"):

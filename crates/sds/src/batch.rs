@@ -32,6 +32,8 @@
 //! (its thread count), not 1 when it runs several tasks at once (see docs/BENCHMARKS.md).
 
 pub mod fastmath;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 mod special;
 mod sphere;
 
@@ -284,6 +286,19 @@ pub mod simd {
         }
     }
 
+    /// Does the CPU have AVX-512F (and the copies are not turned off)? For the hand-written
+    /// AVX-512 kernels (batch/avx512.rs).
+    pub fn avx512() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            !OFF.load(Ordering::Relaxed) && !baseline_here() && std::arch::is_x86_feature_detected!("avx512f")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
     /// [`super::one_pass`] compiled for AVX2 + FMA.
     ///
     /// # Safety
@@ -479,6 +494,16 @@ impl Mapping {
         if let Layout::DiscSquare(Method::Shirley) = self.layout {
             return run2_simd(a, b, oa, ob, special::shirley_disc_to_square_or_nan);
         }
+        #[cfg(target_arch = "x86_64")]
+        if self.layout == Layout::DiscSquare(Method::Elliptical) && simd::avx512() {
+            // bound by the square roots: AVX-512's, correctly rounded as the IEEE one (avx512.rs)
+            let scalar = |u: f64, v: f64| match special::elliptical_disc_to_square(u, v) {
+                (x, y, false) => (x, y),
+                _ => disc_forward(Method::Elliptical, u, v),
+            };
+            // SAFETY: the CPU has AVX-512F, checked by simd::avx512.
+            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::elliptical_disc_to_square(a, b, oa, ob, &scalar) });
+        }
         if let Layout::DiscSquare(m) = self.layout {
             return with_disc_fast!(forward m, fast => run2_two_pass(a, b, oa, ob, fast, |u, v| disc_forward(m, u, v));
                 else per_method!(m, K => run2(a, b, oa, ob, |u, v| disc_forward(K, u, v))));
@@ -501,6 +526,16 @@ impl Mapping {
 
     /// Inverse on f64 slices. Sphere outputs in radians, or degrees if `degrees`.
     pub fn inverse_f64(&self, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
+        #[cfg(target_arch = "x86_64")]
+        if self.layout == Layout::DiscSquare(Method::Elliptical) && simd::avx512() {
+            // bound by the square roots: AVX-512's, correctly rounded as the IEEE one (avx512.rs)
+            let scalar = |x: f64, y: f64| match special::elliptical_square_to_disc(x, y) {
+                (u, v, false) => (u, v),
+                _ => disc_inverse(Method::Elliptical, x, y),
+            };
+            // SAFETY: the CPU has AVX-512F, checked by simd::avx512.
+            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::elliptical_square_to_disc(a, b, oa, ob, &scalar) });
+        }
         if let Layout::DiscSquare(m) = self.layout {
             return with_disc_fast!(inverse m, fast => run2_two_pass(a, b, oa, ob, fast, |x, y| disc_inverse(m, x, y));
                 else per_method!(m, K => run2(a, b, oa, ob, |x, y| disc_inverse(K, x, y))));

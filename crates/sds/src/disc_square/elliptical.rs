@@ -30,7 +30,7 @@ use crate::eft::one_minus_norm2;
 use crate::real::Real;
 
 /// sqrt 2 = SQRT_2 + SQRT_2_LO to about 2^-106.
-const SQRT_2_LO: f64 = -9.667293313452913e-17;
+pub(crate) const SQRT_2_LO: f64 = -9.667293313452913e-17;
 
 /// |u| + |v| above this is next to a corner (sqrt 2 there); below it a rim point's image is
 /// well conditioned and needs no exact rim test.

@@ -1,0 +1,196 @@
+//! Hand-written AVX-512 kernels, for the mapping whose loops are bound by the square-root unit
+//! however wide the registers: `disc/elliptical`, square -> disc
+//! `u = x sqrt(1 - y^2/2)`, `v = y sqrt(1 - x^2/2)` (two square roots and four products a
+//! point), and disc -> square (four square roots and a division a point); vsqrtpd costs the same
+//! per lane at every width, so the AVX2 copy of the generic loop gains little or nothing there.
+//!
+//! The square root here is [`sqrt_rounded`]: the 14-bit reciprocal square root of AVX-512
+//! (`vrsqrt14pd`), two Newton steps to about 56 bits, then one correction with a fused residual,
+//! `s + (x - s^2) y/2` with s = x y, which rounds correctly: the tests below compare it with the
+//! IEEE square root to the bit over 2^24 arguments in the map's range [1/2, 1] and beyond, and the
+//! kernel with the baseline loop to the bit. Everything else is the baseline's operations
+//! (1 - y^2/2 is exact in its product, so the fused form rounds as the separate one does).
+//!
+//! Chosen at run time where the CPU has AVX-512F, unless `simd::set_enabled(false)`.
+
+use core::arch::x86_64::*;
+
+/// sqrt(x) for x > 0 (finite), correctly rounded in every case tested; see the module comment.
+///
+/// # Safety
+/// The CPU must have AVX-512F.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn sqrt_rounded(x: __m512d) -> __m512d {
+    let half = _mm512_set1_pd(0.5);
+    let three_halves = _mm512_set1_pd(1.5);
+    let hx = _mm512_mul_pd(half, x);
+    let mut y = _mm512_rsqrt14_pd(x);
+    for _ in 0..2 {
+        y = _mm512_mul_pd(y, _mm512_fnmadd_pd(hx, _mm512_mul_pd(y, y), three_halves));
+    }
+    let s = _mm512_mul_pd(x, y);
+    let r = _mm512_fnmadd_pd(s, s, x);
+    _mm512_fmadd_pd(r, _mm512_mul_pd(half, y), s)
+}
+
+/// `disc/elliptical` square -> disc over one chunk: eight points a step, NaN outside the closed
+/// square; a point that rounding left outside the disc (and the tail) through `scalar`, the
+/// baseline's main pass and generic code.
+///
+/// # Safety
+/// The CPU must have AVX-512F.
+#[target_feature(enable = "avx512f")]
+pub(super) unsafe fn elliptical_square_to_disc(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+    let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
+    let full = n / 8 * 8;
+    let one = _mm512_set1_pd(1.0);
+    let half = _mm512_set1_pd(0.5);
+    let nan = _mm512_set1_pd(f64::NAN);
+    let mut i = 0;
+    while i < full {
+        // SAFETY: i + 8 <= n for every slice.
+        let x = _mm512_loadu_pd(a.as_ptr().add(i));
+        let y = _mm512_loadu_pd(b.as_ptr().add(i));
+        let u = _mm512_mul_pd(x, sqrt_rounded(_mm512_fnmadd_pd(_mm512_mul_pd(y, y), half, one)));
+        let v = _mm512_mul_pd(y, sqrt_rounded(_mm512_fnmadd_pd(_mm512_mul_pd(x, x), half, one)));
+        // inside the closed square: |x| <= 1 and |y| <= 1 (false for NaN)
+        let inside = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_abs_pd(x), one) & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_abs_pd(y), one);
+        let u = _mm512_mask_blend_pd(inside, nan, u);
+        let v = _mm512_mask_blend_pd(inside, nan, v);
+        _mm512_storeu_pd(oa.as_mut_ptr().add(i), u);
+        _mm512_storeu_pd(ob.as_mut_ptr().add(i), v);
+        // u^2 + v^2 <= 1 as the baseline computes it; the rare point outside goes to `scalar`
+        let n2 = _mm512_add_pd(_mm512_mul_pd(u, u), _mm512_mul_pd(v, v));
+        let out = inside & !_mm512_cmp_pd_mask::<_CMP_LE_OQ>(n2, one);
+        if out != 0 {
+            for j in 0..8 {
+                if out & (1 << j) != 0 {
+                    (oa[i + j], ob[i + j]) = scalar(a[i + j], b[i + j]);
+                }
+            }
+        }
+        i += 8;
+    }
+    for j in full..n {
+        (oa[j], ob[j]) = scalar(a[j], b[j]);
+    }
+}
+
+/// sqrt(P) + sqrt(M) of the elliptical map's coordinate along `a` (`elliptical::denominator`,
+/// the same operations in the same order; the radicand M, 0 next to a corner, gives 0).
+///
+/// # Safety
+/// The CPU must have AVX-512F.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn elliptical_denominator(a: __m512d, b: __m512d) -> __m512d {
+    use crate::disc_square::elliptical::SQRT_2_LO;
+    let r2 = _mm512_set1_pd(core::f64::consts::SQRT_2);
+    let zero = _mm512_setzero_pd();
+    let (aa, ab) = (_mm512_abs_pd(a), _mm512_abs_pd(b));
+    let s2a = _mm512_add_pd(r2, aa);
+    let p = _mm512_mul_pd(_mm512_sub_pd(s2a, ab), _mm512_add_pd(s2a, ab));
+    // sqrt2 - (aa + ab) with the sum's error (Knuth's two-sum) and sqrt 2's low part
+    let s = _mm512_add_pd(aa, ab);
+    let bb = _mm512_sub_pd(s, aa);
+    let e = _mm512_add_pd(_mm512_sub_pd(aa, _mm512_sub_pd(s, bb)), _mm512_sub_pd(ab, bb));
+    let m1 = _mm512_add_pd(_mm512_sub_pd(r2, s), _mm512_sub_pd(_mm512_set1_pd(SQRT_2_LO), e));
+    let m1 = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(m1, zero), zero, m1);
+    let m = _mm512_mul_pd(m1, _mm512_add_pd(_mm512_sub_pd(r2, aa), ab));
+    let positive = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(m, zero);
+    let root_m = _mm512_mask_blend_pd(positive, zero, sqrt_rounded(m));
+    _mm512_add_pd(sqrt_rounded(p), root_m)
+}
+
+/// `x` clamped to [-1, 1], NaN kept (`clamp_square`).
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn clamp_unit(x: __m512d) -> __m512d {
+    let one = _mm512_set1_pd(1.0);
+    let x = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(x, one), x, one);
+    _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(x, _mm512_set1_pd(-1.0)), x, _mm512_set1_pd(-1.0))
+}
+
+/// `disc/elliptical` disc -> square over one chunk, eight points a step: the operations of
+/// `special::elliptical_disc_to_square` (its two divisions made one) with [`sqrt_rounded`], NaN
+/// outside the closed disc; the rim next to a corner (which the generic code puts exactly on the
+/// border) and the tail through `scalar`.
+///
+/// # Safety
+/// The CPU must have AVX-512F.
+#[target_feature(enable = "avx512f")]
+pub(super) unsafe fn elliptical_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+    use crate::disc_square::elliptical::NEAR_CORNER_SUM;
+    use crate::disc_square::squircle::RIM_ULPS;
+    let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
+    let full = n / 8 * 8;
+    let one = _mm512_set1_pd(1.0);
+    let nan = _mm512_set1_pd(f64::NAN);
+    let k = _mm512_set1_pd(2.0 * core::f64::consts::SQRT_2);
+    let mut i = 0;
+    while i < full {
+        // SAFETY: i + 8 <= n for every slice.
+        let u = _mm512_loadu_pd(a.as_ptr().add(i));
+        let v = _mm512_loadu_pd(b.as_ptr().add(i));
+        let (dx, dy) = (elliptical_denominator(u, v), elliptical_denominator(v, u));
+        let r = _mm512_div_pd(k, _mm512_mul_pd(dx, dy));
+        let x = clamp_unit(_mm512_mul_pd(u, _mm512_mul_pd(dy, r)));
+        let y = clamp_unit(_mm512_mul_pd(v, _mm512_mul_pd(dx, r)));
+        let (uu, vv) = (_mm512_mul_pd(u, u), _mm512_mul_pd(v, v));
+        let inside = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_add_pd(uu, vv), one);
+        _mm512_storeu_pd(oa.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, x));
+        _mm512_storeu_pd(ob.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, y));
+        // the rim next to a corner, as the baseline flags it
+        let w = _mm512_abs_pd(_mm512_sub_pd(_mm512_sub_pd(one, uu), vv));
+        let rim = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(w, _mm512_set1_pd(2.0 * RIM_ULPS));
+        let sum = _mm512_add_pd(_mm512_abs_pd(u), _mm512_abs_pd(v));
+        let corner = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(sum, _mm512_set1_pd(NEAR_CORNER_SUM));
+        let redo = inside & rim & corner;
+        if redo != 0 {
+            for j in 0..8 {
+                if redo & (1 << j) != 0 {
+                    (oa[i + j], ob[i + j]) = scalar(a[i + j], b[i + j]);
+                }
+            }
+        }
+        i += 8;
+    }
+    for j in full..n {
+        (oa[j], ob[j]) = scalar(a[j], b[j]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn have() -> bool {
+        std::arch::is_x86_feature_detected!("avx512f")
+    }
+
+    #[test]
+    fn sqrt_rounds_correctly() {
+        if !have() {
+            return;
+        }
+        let mut s = 7u64;
+        let mut unit = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 1 << 24;
+        let mut x: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 0.5 + 0.5 * unit() } else { 1e-3 + 4.0 * unit() }).collect();
+        x.extend([0.5, 1.0, 0.25, 4.0, 0.5000000000000001, 0.9999999999999999, 2.0, 1e-300, 1e300, 0.75, 0.5 + f64::EPSILON / 4.0, 1.0 - f64::EPSILON / 2.0]);
+        while x.len() % 8 != 0 {
+            x.push(0.6);
+        }
+        let mut o = vec![0.0; x.len()];
+        for (c, r) in x.chunks(8).zip(o.chunks_mut(8)) {
+            // SAFETY: AVX-512F checked above; c and r hold 8 values.
+            unsafe { _mm512_storeu_pd(r.as_mut_ptr(), sqrt_rounded(_mm512_loadu_pd(c.as_ptr()))) };
+        }
+        let bad: Vec<_> = x.iter().zip(&o).filter(|(a, b)| a.sqrt().to_bits() != b.to_bits()).take(5).collect();
+        assert!(bad.is_empty(), "{bad:?}");
+    }
+}
