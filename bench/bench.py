@@ -581,13 +581,15 @@ def write_report(path: Path, data: dict):
       "per lane at every register width; on CPUs with AVX-512F it runs hand-written kernels "
       "(crates/sds/src/batch/avx512.rs) whose square root is the 14-bit reciprocal estimate, two Newton steps and "
       "one fused correction: correctly rounded on every one of 2^24 tested arguments (a unit test), and the "
-      "kernels give the baseline's bits (the dispatch test).")
+      "kernels give the baseline's bits (the dispatch test). So does the `disc/conformal` forward there: Carlson's "
+      "R_F with complex arguments, eight lanes written out by hand, since its long chain of square roots and "
+      "divisions does not vectorise by itself.")
     base = {(r["spec"], r["dir"], r["dtype"]): r["mpts"] for r in data.get("rust_baseline", [])
             if r["threads"] == 1 and r["n"] == block}
     if base:
         w("")
         w(f"The dispatch, one thread, a {block}-point block, Mpts/s (the two runs are separate, minutes apart; "
-          "*SIMD*: the AVX2 + FMA copies, and the AVX-512 kernels of `disc/elliptical` f64):")
+          "*SIMD*: the AVX2 + FMA copies, and the AVX-512 kernels of `disc/elliptical` and the `disc/conformal` forward, f64):")
         w("")
         w("| mapping | dir | f64 baseline loops | f64 SIMD | gain | f32 baseline | f32 SIMD | gain |")
         w("|---|---|---|---|---|---|---|---|")

@@ -504,6 +504,16 @@ impl Mapping {
             // SAFETY: the CPU has AVX-512F, checked by simd::avx512.
             return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::elliptical_disc_to_square(a, b, oa, ob, &scalar) });
         }
+        #[cfg(target_arch = "x86_64")]
+        if self.layout == Layout::DiscSquare(Method::Conformal) && simd::avx512() {
+            // fifty divisions and square roots a point, in a chain that does not vectorise by itself
+            let scalar = |u: f64, v: f64| match special::conformal_disc_to_square(u, v) {
+                (x, y, false) => (x, y),
+                _ => disc_forward(Method::Conformal, u, v),
+            };
+            // SAFETY: the CPU has AVX-512F, checked by simd::avx512.
+            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::conformal_disc_to_square(a, b, oa, ob, &scalar) });
+        }
         if let Layout::DiscSquare(m) = self.layout {
             return with_disc_fast!(forward m, fast => run2_two_pass(a, b, oa, ob, fast, |u, v| disc_forward(m, u, v));
                 else per_method!(m, K => run2(a, b, oa, ob, |u, v| disc_forward(K, u, v))));

@@ -1,8 +1,11 @@
-//! Hand-written AVX-512 kernels, for the mapping whose loops are bound by the square-root unit
+//! Hand-written AVX-512 kernels, for the mappings whose loops are bound by the square-root unit
 //! however wide the registers: `disc/elliptical`, square -> disc
 //! `u = x sqrt(1 - y^2/2)`, `v = y sqrt(1 - x^2/2)` (two square roots and four products a
 //! point), and disc -> square (four square roots and a division a point); vsqrtpd costs the same
 //! per lane at every width, so the AVX2 copy of the generic loop gains little or nothing there.
+//! And `disc/conformal` disc -> square: Carlson's R_F with complex arguments, about thirty
+//! square roots and twenty divisions a point in one long dependent chain, which the compiler
+//! does not vectorise by itself; eight lanes of it, [`C8`], written out here.
 //!
 //! The square root here is [`sqrt_rounded`]: the 14-bit reciprocal square root of AVX-512
 //! (`vrsqrt14pd`), two Newton steps to about 56 bits, then one correction with a fused residual,
@@ -147,6 +150,192 @@ pub(super) unsafe fn elliptical_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f
         let sum = _mm512_add_pd(_mm512_abs_pd(u), _mm512_abs_pd(v));
         let corner = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(sum, _mm512_set1_pd(NEAR_CORNER_SUM));
         let redo = inside & rim & corner;
+        if redo != 0 {
+            for j in 0..8 {
+                if redo & (1 << j) != 0 {
+                    (oa[i + j], ob[i + j]) = scalar(a[i + j], b[i + j]);
+                }
+            }
+        }
+        i += 8;
+    }
+    for j in full..n {
+        (oa[j], ob[j]) = scalar(a[j], b[j]);
+    }
+}
+
+/// A complex number, eight lanes: the operations of `elliptic::Complex` on plain f64, in the same
+/// order, so the same bits.
+#[derive(Clone, Copy)]
+struct C8 {
+    re: __m512d,
+    im: __m512d,
+}
+
+/// The complex arithmetic of `elliptic::Complex`, lane by lane (each function the same
+/// operations as the scalar one).
+mod c8 {
+    use super::*;
+
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn cst(re: f64, im: f64) -> C8 {
+        C8 { re: _mm512_set1_pd(re), im: _mm512_set1_pd(im) }
+    }
+    /// -z, by the sign bits (as the scalar negation: -0 stays distinct from 0).
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn neg(z: C8) -> C8 {
+        let sign = _mm512_set1_pd(-0.0);
+        C8 { re: _mm512_xor_pd(z.re, sign), im: _mm512_xor_pd(z.im, sign) }
+    }
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn add(a: C8, b: C8) -> C8 {
+        C8 { re: _mm512_add_pd(a.re, b.re), im: _mm512_add_pd(a.im, b.im) }
+    }
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn sub(a: C8, b: C8) -> C8 {
+        C8 { re: _mm512_sub_pd(a.re, b.re), im: _mm512_sub_pd(a.im, b.im) }
+    }
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn mul(a: C8, b: C8) -> C8 {
+        C8 {
+            re: _mm512_sub_pd(_mm512_mul_pd(a.re, b.re), _mm512_mul_pd(a.im, b.im)),
+            im: _mm512_add_pd(_mm512_mul_pd(a.re, b.im), _mm512_mul_pd(a.im, b.re)),
+        }
+    }
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn div(a: C8, b: C8) -> C8 {
+        let n = _mm512_add_pd(_mm512_mul_pd(b.re, b.re), _mm512_mul_pd(b.im, b.im));
+        C8 {
+            re: _mm512_div_pd(_mm512_add_pd(_mm512_mul_pd(a.re, b.re), _mm512_mul_pd(a.im, b.im)), n),
+            im: _mm512_div_pd(_mm512_sub_pd(_mm512_mul_pd(a.im, b.re), _mm512_mul_pd(a.re, b.im)), n),
+        }
+    }
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn scale(a: C8, c: f64) -> C8 {
+        let c = _mm512_set1_pd(c);
+        C8 { re: _mm512_mul_pd(a.re, c), im: _mm512_mul_pd(a.im, c) }
+    }
+    /// `elliptic::csqrt_select`: the principal root, and the lanes whose modulus would have
+    /// needed hypot (squares outside [1e-290, 1e290]).
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn sqrt(z: C8) -> (C8, __mmask8) {
+        let (a, b) = (z.re, z.im);
+        let n = _mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b));
+        let fine = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(n, _mm512_set1_pd(1e-290)) & _mm512_cmp_pd_mask::<_CMP_LT_OQ>(n, _mm512_set1_pd(1e290));
+        let zero = _mm512_setzero_pd();
+        // sqrt_rounded wants x > 0: the modulus 0 (z = 0) gives 0 by a select
+        let r = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(n, zero), zero, sqrt_rounded(n));
+        let h = _mm512_mul_pd(_mm512_add_pd(r, _mm512_abs_pd(a)), _mm512_set1_pd(0.5));
+        let t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(h, zero), zero, sqrt_rounded(h));
+        let q = _mm512_div_pd(b, _mm512_mul_pd(t, _mm512_set1_pd(2.0)));
+        let east = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(a, zero);
+        let t_zero = _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(t, zero);
+        let sign = _mm512_set1_pd(-0.0);
+        let t_signed = _mm512_or_pd(_mm512_andnot_pd(sign, t), _mm512_and_pd(sign, b)); // copysign(t, b)
+        let re = _mm512_mask_blend_pd(east, _mm512_abs_pd(q), t);
+        let im_east = _mm512_mask_blend_pd(t_zero, q, b);
+        let im = _mm512_mask_blend_pd(east, t_signed, im_east);
+        (C8 { re, im }, !fine)
+    }
+}
+
+/// `elliptic::rf_complex_select`, eight lanes: Carlson's R_F by five duplication steps and the
+/// fifth-order series, the same operations; the lanes any of whose square roots needed hypot.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn rf_complex(args: [C8; 3], roots: [C8; 3]) -> (C8, __mmask8) {
+    use c8::{add, cst, div, mul, scale, sqrt, sub};
+    let [x0, y0, z0] = args;
+    let a0 = {
+        let s = add(add(x0, z0), y0);
+        let three = _mm512_set1_pd(3.0);
+        C8 { re: _mm512_div_pd(s.re, three), im: _mm512_div_pd(s.im, three) }
+    };
+    let (mut x, mut y, mut z, mut a) = (x0, y0, z0, a0);
+    let [mut sx, mut sy, mut sz] = roots;
+    let mut off: __mmask8 = 0;
+    for step in 0..5 {
+        if step > 0 {
+            let (rx, ox) = sqrt(x);
+            let (ry, oy) = sqrt(y);
+            let (rz, oz) = sqrt(z);
+            (sx, sy, sz) = (rx, ry, rz);
+            off |= ox | oy | oz;
+        }
+        let lam = add(add(mul(sx, sy), mul(sy, sz)), mul(sz, sx));
+        a = scale(add(a, lam), 0.25);
+        x = scale(add(x, lam), 0.25);
+        y = scale(add(y, lam), 0.25);
+        z = scale(add(z, lam), 0.25);
+    }
+    let f = 0.25f64.powi(5);
+    let xx = div(scale(sub(a0, x0), f), a);
+    let zz = div(scale(sub(a0, z0), f), a);
+    let yy = c8::neg(add(xx, zz));
+    let xz = mul(xx, zz);
+    let (e2, e3) = (sub(xz, mul(yy, yy)), mul(xz, yy));
+    let s = add(add(cst(1.0, 0.0), mul(e2, sub(sub(scale(e2, 1.0 / 24.0), scale(e3, 3.0 / 44.0)), cst(0.1, 0.0)))), scale(e3, 1.0 / 14.0));
+    let (root_a, oa) = sqrt(a);
+    (div(s, root_a), off | oa)
+}
+
+/// `disc/conformal` disc -> square over one chunk, eight points a step: the operations of
+/// `special::conformal_disc_to_square` (so of the generic code), NaN outside the closed disc;
+/// the corners, the rim and the lanes whose square roots needed hypot, and the tail, through
+/// `scalar`.
+///
+/// # Safety
+/// The CPU must have AVX-512F.
+#[target_feature(enable = "avx512f")]
+pub(super) unsafe fn conformal_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+    use crate::disc_square::squircle::RIM_ULPS;
+    let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
+    let full = n / 8 * 8;
+    let one = _mm512_set1_pd(1.0);
+    let two = _mm512_set1_pd(2.0);
+    let zero = _mm512_setzero_pd();
+    let sign = _mm512_set1_pd(-0.0);
+    let nan = _mm512_set1_pd(f64::NAN);
+    let k = _mm512_set1_pd(crate::disc_square::conformal::TWO_OVER_K);
+    let mut i = 0;
+    while i < full {
+        // SAFETY: i + 8 <= n for every slice.
+        let u = _mm512_loadu_pd(a.as_ptr().add(i));
+        let v = _mm512_loadu_pd(b.as_ptr().add(i));
+        let (pa, pb) = (_mm512_abs_pd(u), _mm512_abs_pd(v));
+        // c = 1 - 2ab with ab's exact rounding error (the fused product's, which is Dekker's)
+        let p = _mm512_mul_pd(pa, pb);
+        let e = _mm512_fmsub_pd(pa, pb, p);
+        let c = _mm512_sub_pd(_mm512_sub_pd(one, _mm512_mul_pd(p, two)), _mm512_mul_pd(two, e));
+        let c = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(c, zero), c, zero);
+        let d = _mm512_mul_pd(_mm512_sub_pd(pa, pb), _mm512_add_pd(pa, pb));
+        let one_c = c8::cst(1.0, 0.0);
+        let x1 = C8 { re: _mm512_sub_pd(two, c), im: _mm512_xor_pd(d, sign) };
+        let z1 = C8 { re: c, im: d };
+        let (rx1, o1) = c8::sqrt(x1);
+        let (rz1, o2) = c8::sqrt(z1);
+        let (r, o3) = rf_complex([x1, one_c, z1], [rx1, one_c, rz1]);
+        let x = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(pa, r.re), _mm512_mul_pd(pb, r.im)), k);
+        let y = _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(pa, r.im), _mm512_mul_pd(pb, r.re)), k);
+        // the signs of (u, v) back: -x where u is negative (its sign bit), as the generic code
+        let x = _mm512_xor_pd(x, _mm512_and_pd(sign, u));
+        let y = _mm512_xor_pd(y, _mm512_and_pd(sign, v));
+        let (aa, bb) = (_mm512_mul_pd(pa, pa), _mm512_mul_pd(pb, pb));
+        let inside = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_add_pd(aa, bb), one);
+        _mm512_storeu_pd(oa.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, clamp_unit(x)));
+        _mm512_storeu_pd(ob.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, clamp_unit(y)));
+        let corner = _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(c, zero) & _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(d, zero);
+        let w = _mm512_abs_pd(_mm512_sub_pd(_mm512_sub_pd(one, aa), bb));
+        let rim = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(w, _mm512_set1_pd(2.0 * RIM_ULPS));
+        let redo = inside & (corner | rim | o1 | o2 | o3);
         if redo != 0 {
             for j in 0..8 {
                 if redo & (1 << j) != 0 {
