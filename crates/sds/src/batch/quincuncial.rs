@@ -2,9 +2,10 @@
 //! 4.2) with the north pole at the centre: a branch-free main pass composed of the projection's
 //! branch-free hemisphere <-> disc step (`with_hemisphere!` in batch.rs) and the method's
 //! branch-free disc <-> square step (`with_disc_fast!`), then the rare points it flags through
-//! the generic code. `None` where there is no such kernel (another aspect; the stretch method;
-//! the conformal method's forward, whose complex elliptic integral stays generic): the caller
-//! runs the generic loop.
+//! the generic code. `None` where there is no such kernel (another aspect; the stretch
+//! method): the caller runs the generic loop. With the conformal method on CPUs with AVX-512F the forward runs in
+//! three passes a chunk instead (`conformal_staged`), so that the method's step is the
+//! hand-written eight-lane kernel of batch/avx512.rs; the same bits.
 //!
 //! The generic chain ([`Mapping::forward`], [`Mapping::inverse`] on [`super::fastmath::Fast`]):
 //!
@@ -72,6 +73,10 @@ pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
                 _ => fast_forward(m, lon, lat),
             }
         };
+        #[cfg(target_arch = "x86_64")]
+        if method == crate::disc_square::Method::Conformal && super::simd::avx512() {
+            return Some(conformal_staged(a, b, oa, ob, degrees, &radius, &slow));
+        }
         if degrees {
             run2_two_pass(a, b, oa, ob, #[inline(always)] |p, q| forward_point::<true>(p, q, &radius, &to_square), slow)
         } else {
@@ -122,6 +127,16 @@ fn forward_point<const DEG: bool>(
     radius: &impl Fn(f64) -> f64,
     to_square: &impl Fn(f64, f64) -> (f64, f64, bool),
 ) -> (f64, f64, bool) {
+    let (u, v, north, ok, redo) = to_disc_point::<DEG>(p, q, radius);
+    let (sx, sy, corner) = to_square(u, v);
+    let (x, y) = from_square_point(sx, sy, north, ok);
+    (x, y, ok & (redo | corner))
+}
+
+/// The first half of [`forward_point`]: the sphere point to the disc point of its hemisphere,
+/// (u, v, north, in the domain, to redo).
+#[inline(always)]
+fn to_disc_point<const DEG: bool>(p: f64, q: f64, radius: &impl Fn(f64) -> f64) -> (f64, f64, bool, bool, bool) {
     let (lon, lat, ok, far) = if DEG {
         // sphere_in; |lon| < 360 has lon % 360 = lon, larger ones are redone
         let ok = (q.abs() <= 90.0) & p.is_finite();
@@ -138,15 +153,100 @@ fn forward_point<const DEG: bool>(
     let (s, c) = sin_cos_nofallback(lon + FRAC_PI_4);
     let (u, v) = (r * s, -(r * c));
     let outside = !in_disc(u, v); // clamp_disc's rare pull: redone
-    let (sx, sy, corner) = to_square(u, v);
+    (u, v, north, ok, ok & (far | outside))
+}
+
+/// The second half of [`forward_point`]: the hemisphere square point to the map, NaN where the
+/// sphere point was not in the domain.
+#[inline(always)]
+fn from_square_point(sx: f64, sy: f64, north: bool, ok: bool) -> (f64, f64) {
     // square_to_diamond, the south folded out of the diamond, clamp_square
     let (x, y) = ((sx + sy) * 0.5, (sy - sx) * 0.5);
     let (fx, fy) = fold(x, y);
     let n = mask(north);
     let (x, y) = (unit(pick(n, x, fx)), unit(pick(n, y, fy)));
-    let redo = ok & (far | outside | corner);
     let ok = mask(ok);
-    (pick(ok, x, f64::NAN), pick(ok, y, f64::NAN), redo)
+    (pick(ok, x, f64::NAN), pick(ok, y, f64::NAN))
+}
+
+/// The forward with the conformal method on CPUs with AVX-512F, three passes a chunk: the
+/// sphere points to their disc points ([`to_disc_point`]), the disc points to the hemisphere
+/// square by the hand-written AVX-512 kernel (batch/avx512.rs, the baseline's bits), then the
+/// square points onto the map ([`from_square_point`]), and the flagged points through `slow`.
+/// The same bits as [`forward_point`] with `special::conformal_disc_to_square`.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+fn conformal_staged(
+    a: &[f64],
+    b: &[f64],
+    oa: &mut [f64],
+    ob: &mut [f64],
+    degrees: bool,
+    radius: &(impl Fn(f64) -> f64 + Sync),
+    slow: &(impl Fn(f64, f64) -> (f64, f64) + Sync),
+) -> Result<(), LengthMismatch> {
+    use crate::disc_square::Method;
+    let method = |u: f64, v: f64| match super::special::conformal_disc_to_square(u, v) {
+        (x, y, false) => (x, y),
+        _ => super::disc_forward(Method::Conformal, u, v),
+    };
+    super::run2_chunks(a, b, oa, ob, |a, b, oa, ob| {
+        let n = a.len();
+        let mut buf = vec![0.0f64; 4 * n];
+        let (u, rest) = buf.split_at_mut(n);
+        let (v, rest) = rest.split_at_mut(n);
+        let (sx, sy) = rest.split_at_mut(n);
+        let (mut north, mut ok, mut redo) = (vec![false; n], vec![false; n], vec![false; n]);
+        // SAFETY: the caller checked AVX-512F (simd::avx512).
+        unsafe {
+            if degrees {
+                disc_points_avx512::<true>(a, b, u, v, &mut north, &mut ok, &mut redo, radius);
+            } else {
+                disc_points_avx512::<false>(a, b, u, v, &mut north, &mut ok, &mut redo, radius);
+            }
+            super::avx512::conformal_disc_to_square(u, v, sx, sy, &method);
+            onto_map_avx512(sx, sy, &north, &ok, oa, ob);
+        }
+        for i in 0..n {
+            if redo[i] {
+                (oa[i], ob[i]) = slow(a[i], b[i]);
+            }
+        }
+    })
+}
+
+/// The first pass of [`conformal_staged`], compiled for AVX-512 (the compiler vectorises it).
+///
+/// # Safety
+/// The CPU must have AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn disc_points_avx512<const DEG: bool>(
+    a: &[f64],
+    b: &[f64],
+    u: &mut [f64],
+    v: &mut [f64],
+    north: &mut [bool],
+    ok: &mut [bool],
+    redo: &mut [bool],
+    radius: &impl Fn(f64) -> f64,
+) {
+    for i in 0..a.len().min(b.len()).min(u.len()).min(v.len()).min(north.len()).min(ok.len()).min(redo.len()) {
+        (u[i], v[i], north[i], ok[i], redo[i]) = to_disc_point::<DEG>(a[i], b[i], radius);
+    }
+}
+
+/// The last pass of [`conformal_staged`], compiled for AVX-512.
+///
+/// # Safety
+/// The CPU must have AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn onto_map_avx512(sx: &[f64], sy: &[f64], north: &[bool], ok: &[bool], oa: &mut [f64], ob: &mut [f64]) {
+    for i in 0..sx.len().min(sy.len()).min(north.len()).min(ok.len()).min(oa.len()).min(ob.len()) {
+        (oa[i], ob[i]) = from_square_point(sx[i], sy[i], north[i], ok[i]);
+    }
 }
 
 /// One square point -> (lon, lat), and whether to redo it (see the module comment).
