@@ -139,20 +139,6 @@ fn reduce_pio2(x: f64) -> (u64, f64, f64) {
     (quadrant, y0, y1)
 }
 
-/// x = (2n + 1) pi/4 + d with |d| <= pi/4 (about): (n mod 4, d), for |x| < [`REDUCE_LIMIT`].
-/// The reduction of [`reduce_pio2`] by the odd multiples j = 2n + 1 of pi/4, in the same three
-/// parts halved (j times a 33-bit part is exact); x - j pi/4 is exact by Sterbenz for |j| >= 3
-/// and for j = +-1 unless |x| < pi/8, where it rounds once (5.6e-17 absolute at most). d is within about 1e-16 absolute of the exact x - (2n + 1) pi/4.
-#[inline(always)]
-pub fn reduce_odd_pio4(x: f64) -> (u64, f64) {
-    let t = (x * TWO_OVER_PI - 0.5) + ROUND_MAGIC;
-    let quadrant = t.to_bits() & 3;
-    let n = t - ROUND_MAGIC;
-    let j = 2.0 * n + 1.0;
-    let r = (x - j * (0.5 * PIO2_A)) - j * (0.5 * PIO2_B);
-    (quadrant, r - j * (0.5 * PIO2_C))
-}
-
 /// sin(y0 + y1) for |y0| <= pi/4, y1 tiny.
 #[inline(always)]
 fn sin_kernel(y0: f64, y1: f64) -> f64 {
