@@ -205,6 +205,18 @@ impl<T: Real> Neg for Complex<T> {
 /// sqrt(cos^2 phi) = cos phi, keeps finite derivatives where x = 0).
 #[inline(always)]
 fn rf_complex_core<T: Real>(args: [Complex<T>; 3], roots: [Complex<T>; 3]) -> Complex<T> {
+    rf_complex_steps(args, roots, |z| (z.sqrt(), false)).0
+}
+
+/// [`rf_complex_core`] with the complex square root `csqrt`, which also says whether its
+/// argument was out of its range: the result, and whether any was. The one copy of the
+/// duplication steps and the series, for the generic code and the kernels' branch-free form.
+#[inline(always)]
+fn rf_complex_steps<T: Real>(
+    args: [Complex<T>; 3],
+    roots: [Complex<T>; 3],
+    csqrt: impl Fn(Complex<T>) -> (Complex<T>, bool),
+) -> (Complex<T>, bool) {
     let [x0, y0, z0] = args;
     let a0 = {
         let s = (x0 + z0) + y0;
@@ -212,11 +224,14 @@ fn rf_complex_core<T: Real>(args: [Complex<T>; 3], roots: [Complex<T>; 3]) -> Co
     };
     let (mut x, mut y, mut z, mut a) = (x0, y0, z0, a0);
     let [mut sx, mut sy, mut sz] = roots;
+    let mut off = false;
     for step in 0..RF_STEPS {
         if step > 0 {
-            sx = x.sqrt();
-            sy = y.sqrt();
-            sz = z.sqrt();
+            let (rx, ox) = csqrt(x);
+            let (ry, oy) = csqrt(y);
+            let (rz, oz) = csqrt(z);
+            (sx, sy, sz) = (rx, ry, rz);
+            off |= ox | oy | oz;
         }
         let lam = sx * sy + sy * sz + sz * sx;
         a = (a + lam).scale(0.25);
@@ -230,7 +245,8 @@ fn rf_complex_core<T: Real>(args: [Complex<T>; 3], roots: [Complex<T>; 3]) -> Co
     let yy = -(xx + zz);
     // xx zz first: for conjugate xx, zz that product is exactly real, and so is the result
     let xz = xx * zz;
-    rf_series(xz - yy * yy, xz * yy, a)
+    let (root_a, oa) = csqrt(a);
+    (rf_series(xz - yy * yy, xz * yy, root_a), off | oa)
 }
 
 /// [`Complex::sqrt`] on plain f64 without a branch, for the slice kernels: the same operations
@@ -255,49 +271,18 @@ pub(crate) fn csqrt_select(z: Complex<f64>) -> (Complex<f64>, bool) {
 /// flag says a square root's modulus needed hypot (redo the point with the generic code).
 #[inline(always)]
 pub(crate) fn rf_complex_select(args: [Complex<f64>; 3], roots: [Complex<f64>; 3]) -> (Complex<f64>, bool) {
-    let [x0, y0, z0] = args;
-    let a0 = {
-        let s = (x0 + z0) + y0;
-        Complex::new(s.re / 3.0, s.im / 3.0)
-    };
-    let (mut x, mut y, mut z, mut a) = (x0, y0, z0, a0);
-    let [mut sx, mut sy, mut sz] = roots;
-    let mut off = false;
-    for step in 0..RF_STEPS {
-        if step > 0 {
-            let (rx, ox) = csqrt_select(x);
-            let (ry, oy) = csqrt_select(y);
-            let (rz, oz) = csqrt_select(z);
-            (sx, sy, sz) = (rx, ry, rz);
-            off |= ox | oy | oz;
-        }
-        let lam = sx * sy + sy * sz + sz * sx;
-        a = (a + lam).scale(0.25);
-        x = (x + lam).scale(0.25);
-        y = (y + lam).scale(0.25);
-        z = (z + lam).scale(0.25);
-    }
-    let f = 0.25f64.powi(RF_STEPS as i32);
-    let xx = (a0 - x0).scale(f) / a;
-    let zz = (a0 - z0).scale(f) / a;
-    let yy = -(xx + zz);
-    let xz = xx * zz;
-    let (e2, e3) = (xz - yy * yy, xz * yy);
-    let one = Complex::cst(1.0, 0.0);
-    let s = one + e2 * (e2.scale(1.0 / 24.0) - e3.scale(3.0 / 44.0) - Complex::cst(0.1, 0.0)) + e3.scale(1.0 / 14.0);
-    let (root_a, oa) = csqrt_select(a);
-    (s / root_a, off | oa)
+    rf_complex_steps(args, roots, csqrt_select)
 }
 
 /// Carlson's series, truncated after the fifth-order terms:
 /// `(1 - E2/10 + E3/14 + E2^2/24 - 3 E2 E3/44) / sqrt(A)`.
 #[inline(always)]
-fn rf_series<T: Real>(e2: Complex<T>, e3: Complex<T>, a: Complex<T>) -> Complex<T> {
+fn rf_series<T: Real>(e2: Complex<T>, e3: Complex<T>, root_a: Complex<T>) -> Complex<T> {
     let one = Complex::cst(1.0, 0.0);
     let s = one
         + e2 * (e2.scale(1.0 / 24.0) - e3.scale(3.0 / 44.0) - Complex::cst(0.1, 0.0))
         + e3.scale(1.0 / 14.0);
-    s / a.sqrt()
+    s / root_a
 }
 
 /// Carlson's symmetric elliptic integral of the first kind,

@@ -18,6 +18,26 @@
 
 use core::arch::x86_64::*;
 
+/// The lanes of `mask` among the eight points from `i`, through `scalar`.
+#[inline(always)]
+fn redo_lanes(mask: __mmask8, i: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+    if mask != 0 {
+        for j in 0..8 {
+            if mask & (1 << j) != 0 {
+                (oa[i + j], ob[i + j]) = scalar(a[i + j], b[i + j]);
+            }
+        }
+    }
+}
+
+/// The points from `full` on (fewer than eight), through `scalar`.
+#[inline(always)]
+fn redo_tail(full: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+    for j in full..a.len().min(b.len()).min(oa.len()).min(ob.len()) {
+        (oa[j], ob[j]) = scalar(a[j], b[j]);
+    }
+}
+
 /// sqrt(x) for x > 0 (finite), correctly rounded in every case tested; see the module comment.
 ///
 /// # Safety
@@ -66,18 +86,10 @@ pub(super) unsafe fn elliptical_square_to_disc(a: &[f64], b: &[f64], oa: &mut [f
         // u^2 + v^2 <= 1 as the baseline computes it; the rare point outside goes to `scalar`
         let n2 = _mm512_add_pd(_mm512_mul_pd(u, u), _mm512_mul_pd(v, v));
         let out = inside & !_mm512_cmp_pd_mask::<_CMP_LE_OQ>(n2, one);
-        if out != 0 {
-            for j in 0..8 {
-                if out & (1 << j) != 0 {
-                    (oa[i + j], ob[i + j]) = scalar(a[i + j], b[i + j]);
-                }
-            }
-        }
+        redo_lanes(out, i, a, b, oa, ob, scalar);
         i += 8;
     }
-    for j in full..n {
-        (oa[j], ob[j]) = scalar(a[j], b[j]);
-    }
+    redo_tail(full, a, b, oa, ob, scalar);
 }
 
 /// sqrt(P) + sqrt(M) of the elliptical map's coordinate along `a` (`elliptical::denominator`,
@@ -150,18 +162,10 @@ pub(super) unsafe fn elliptical_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f
         let sum = _mm512_add_pd(_mm512_abs_pd(u), _mm512_abs_pd(v));
         let corner = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(sum, _mm512_set1_pd(NEAR_CORNER_SUM));
         let redo = inside & rim & corner;
-        if redo != 0 {
-            for j in 0..8 {
-                if redo & (1 << j) != 0 {
-                    (oa[i + j], ob[i + j]) = scalar(a[i + j], b[i + j]);
-                }
-            }
-        }
+        redo_lanes(redo, i, a, b, oa, ob, scalar);
         i += 8;
     }
-    for j in full..n {
-        (oa[j], ob[j]) = scalar(a[j], b[j]);
-    }
+    redo_tail(full, a, b, oa, ob, scalar);
 }
 
 /// A complex number, eight lanes: the operations of `elliptic::Complex` on plain f64, in the same
@@ -336,18 +340,10 @@ pub(super) unsafe fn conformal_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f6
         let w = _mm512_abs_pd(_mm512_sub_pd(_mm512_sub_pd(one, aa), bb));
         let rim = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(w, _mm512_set1_pd(2.0 * RIM_ULPS));
         let redo = inside & (corner | rim | o1 | o2 | o3);
-        if redo != 0 {
-            for j in 0..8 {
-                if redo & (1 << j) != 0 {
-                    (oa[i + j], ob[i + j]) = scalar(a[i + j], b[i + j]);
-                }
-            }
-        }
+        redo_lanes(redo, i, a, b, oa, ob, scalar);
         i += 8;
     }
-    for j in full..n {
-        (oa[j], ob[j]) = scalar(a[j], b[j]);
-    }
+    redo_tail(full, a, b, oa, ob, scalar);
 }
 
 #[cfg(test)]

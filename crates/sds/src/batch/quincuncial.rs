@@ -282,14 +282,7 @@ fn inverse_point<const DEG: bool>(
     let w = pick(mask(low), lon - (-2.0 * PI), lon);
     let odd = (w <= -PI) | (w > PI);
     let lon = pick(mask(lat.abs() == FRAC_PI_2), 0.0, w);
-    let (lon, lat) = if DEG {
-        // sphere_out
-        let lat_d = pick(mask(lat.abs() == FRAC_PI_2), 90f64.copysign(lat), lat.to_degrees().clamp(-90.0, 90.0));
-        let l = lon.to_degrees();
-        (pick(mask(l <= -180.0), l + 360.0, pick(mask(l > 180.0), l - 360.0, l)), lat_d)
-    } else {
-        (lon, lat)
-    };
+    let (lon, lat) = if DEG { super::sphere::degrees_out(lon, lat) } else { (lon, lat) };
     let redo = ok & (flagged | tiny | odd);
     let ok = mask(ok);
     (pick(ok, lon, f64::NAN), pick(ok, lat, f64::NAN), redo)

@@ -269,17 +269,18 @@ fn inverse_point<const DEG: bool>(u: f64, v: f64, colat: &impl Fn(f64, f64, f64,
     let lat = pick(mask(lat > FRAC_PI_2), FRAC_PI_2, pick(mask(lat < -FRAC_PI_2), -FRAC_PI_2, lat));
     let wrap = (lon > PI) | (lon <= -PI);
     let lon = pick(mask(lat.abs() == FRAC_PI_2), 0.0, lon);
-    let (lon, lat) = if DEG {
-        // sphere_out
-        let lat_d = pick(mask(lat.abs() == FRAC_PI_2), 90f64.copysign(lat), lat.to_degrees().clamp(-90.0, 90.0));
-        let l = lon.to_degrees();
-        (pick(mask(l <= -180.0), l + 360.0, pick(mask(l > 180.0), l - 360.0, l)), lat_d)
-    } else {
-        (lon, lat)
-    };
+    let (lon, lat) = if DEG { degrees_out(lon, lat) } else { (lon, lat) };
     let redo = ok & (tiny | wrap);
     let ok = mask(ok);
     (pick(ok, lon, f64::NAN), pick(ok, lat, f64::NAN), redo)
+}
+
+/// `batch::sphere_out` for degrees with selects: poles exactly +-90, longitude in (-180, 180].
+#[inline(always)]
+pub(super) fn degrees_out(lon: f64, lat: f64) -> (f64, f64) {
+    let lat_d = pick(mask(lat.abs() == FRAC_PI_2), 90f64.copysign(lat), lat.to_degrees().clamp(-90.0, 90.0));
+    let l = lon.to_degrees();
+    (pick(mask(l <= -180.0), l + 360.0, pick(mask(l > 180.0), l - 360.0, l)), lat_d)
 }
 
 /// The two passes of [`super::run2_two_pass`]: the branch-free `fast` over every point, writing a
