@@ -240,7 +240,7 @@ where
 /// Run-time dispatch of the kernels' loops to a copy compiled for AVX2 + FMA (x86-64). The copy
 /// does the same IEEE operations in wider registers (Rust never fuses `a * b + c` unasked, and
 /// `mul_add` is fused either way), so its results are the same to the bit; only the speed
-/// differs (the squircle disc -> square 1.7x on one thread here, docs/BENCHMARKS.md).
+/// differs (1.6x to 2x on one thread for the vectorised kernels here, docs/BENCHMARKS.md).
 pub mod simd {
     use core::sync::atomic::{AtomicBool, Ordering};
 
