@@ -246,8 +246,8 @@ pub mod simd {
 
     static OFF: AtomicBool = AtomicBool::new(false);
 
-    /// Turn the AVX2 copies off (`false`) or back on: for tests and benchmarks that compare the
-    /// two paths. Process-wide.
+    /// Turn the SIMD copies (AVX2, and the AVX-512 kernels) off (`false`) or back on: for tests
+    /// and benchmarks that compare them with the baseline loops. Process-wide.
     pub fn set_enabled(on: bool) {
         OFF.store(!on, Ordering::Relaxed);
     }
@@ -286,12 +286,15 @@ pub mod simd {
         }
     }
 
-    /// Does the CPU have AVX-512F (and the copies are not turned off)? For the hand-written
-    /// AVX-512 kernels (batch/avx512.rs).
+    /// Does the CPU have AVX-512F and DQ (and the copies are not turned off)? For the
+    /// hand-written AVX-512 kernels (batch/avx512.rs; DQ for the bitwise operations on doubles).
     pub fn avx512() -> bool {
         #[cfg(target_arch = "x86_64")]
         {
-            !OFF.load(Ordering::Relaxed) && !baseline_here() && std::arch::is_x86_feature_detected!("avx512f")
+            !OFF.load(Ordering::Relaxed)
+                && !baseline_here()
+                && std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512dq")
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
@@ -501,7 +504,7 @@ impl Mapping {
                 (x, y, false) => (x, y),
                 _ => disc_forward(Method::Elliptical, u, v),
             };
-            // SAFETY: the CPU has AVX-512F, checked by simd::avx512.
+            // SAFETY: the CPU has AVX-512F and DQ, checked by simd::avx512.
             return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::elliptical_disc_to_square(a, b, oa, ob, &scalar) });
         }
         #[cfg(target_arch = "x86_64")]
@@ -511,7 +514,7 @@ impl Mapping {
                 (x, y, false) => (x, y),
                 _ => disc_forward(Method::Conformal, u, v),
             };
-            // SAFETY: the CPU has AVX-512F, checked by simd::avx512.
+            // SAFETY: the CPU has AVX-512F and DQ, checked by simd::avx512.
             return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::conformal_disc_to_square(a, b, oa, ob, &scalar) });
         }
         if let Layout::DiscSquare(m) = self.layout {
@@ -543,7 +546,7 @@ impl Mapping {
                 (u, v, false) => (u, v),
                 _ => disc_inverse(Method::Elliptical, x, y),
             };
-            // SAFETY: the CPU has AVX-512F, checked by simd::avx512.
+            // SAFETY: the CPU has AVX-512F and DQ, checked by simd::avx512.
             return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::elliptical_square_to_disc(a, b, oa, ob, &scalar) });
         }
         if let Layout::DiscSquare(m) = self.layout {

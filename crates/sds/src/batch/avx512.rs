@@ -14,7 +14,7 @@
 //! kernel with the baseline loop to the bit. Everything else is the baseline's operations
 //! (1 - y^2/2 is exact in its product, so the fused form rounds as the separate one does).
 //!
-//! Chosen at run time where the CPU has AVX-512F, unless `simd::set_enabled(false)`.
+//! Chosen at run time where the CPU has AVX-512F and DQ, unless `simd::set_enabled(false)`.
 
 use core::arch::x86_64::*;
 
@@ -41,9 +41,9 @@ fn redo_tail(full: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], 
 /// sqrt(x) for x > 0 (finite), correctly rounded in every case tested; see the module comment.
 ///
 /// # Safety
-/// The CPU must have AVX-512F.
+/// The CPU must have AVX-512F and DQ.
 #[inline]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 unsafe fn sqrt_rounded(x: __m512d) -> __m512d {
     let half = _mm512_set1_pd(0.5);
     let three_halves = _mm512_set1_pd(1.5);
@@ -62,8 +62,8 @@ unsafe fn sqrt_rounded(x: __m512d) -> __m512d {
 /// baseline's main pass and generic code.
 ///
 /// # Safety
-/// The CPU must have AVX-512F.
-#[target_feature(enable = "avx512f")]
+/// The CPU must have AVX-512F and DQ.
+#[target_feature(enable = "avx512f,avx512dq")]
 pub(super) unsafe fn elliptical_square_to_disc(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
     let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
     let full = n / 8 * 8;
@@ -96,9 +96,9 @@ pub(super) unsafe fn elliptical_square_to_disc(a: &[f64], b: &[f64], oa: &mut [f
 /// the same operations in the same order; the radicand M, 0 next to a corner, gives 0).
 ///
 /// # Safety
-/// The CPU must have AVX-512F.
+/// The CPU must have AVX-512F and DQ.
 #[inline]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 unsafe fn elliptical_denominator(a: __m512d, b: __m512d) -> __m512d {
     use crate::disc_square::elliptical::SQRT_2_LO;
     let r2 = _mm512_set1_pd(core::f64::consts::SQRT_2);
@@ -120,7 +120,7 @@ unsafe fn elliptical_denominator(a: __m512d, b: __m512d) -> __m512d {
 
 /// `x` clamped to [-1, 1], NaN kept (`clamp_square`).
 #[inline]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 unsafe fn clamp_unit(x: __m512d) -> __m512d {
     let one = _mm512_set1_pd(1.0);
     let x = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(x, one), x, one);
@@ -133,8 +133,8 @@ unsafe fn clamp_unit(x: __m512d) -> __m512d {
 /// border) and the tail through `scalar`.
 ///
 /// # Safety
-/// The CPU must have AVX-512F.
-#[target_feature(enable = "avx512f")]
+/// The CPU must have AVX-512F and DQ.
+#[target_feature(enable = "avx512f,avx512dq")]
 pub(super) unsafe fn elliptical_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
     use crate::disc_square::elliptical::NEAR_CORNER_SUM;
     use crate::disc_square::squircle::RIM_ULPS;
@@ -182,29 +182,29 @@ mod c8 {
     use super::*;
 
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn cst(re: f64, im: f64) -> C8 {
         C8 { re: _mm512_set1_pd(re), im: _mm512_set1_pd(im) }
     }
     /// -z, by the sign bits (as the scalar negation: -0 stays distinct from 0).
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn neg(z: C8) -> C8 {
         let sign = _mm512_set1_pd(-0.0);
         C8 { re: _mm512_xor_pd(z.re, sign), im: _mm512_xor_pd(z.im, sign) }
     }
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn add(a: C8, b: C8) -> C8 {
         C8 { re: _mm512_add_pd(a.re, b.re), im: _mm512_add_pd(a.im, b.im) }
     }
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn sub(a: C8, b: C8) -> C8 {
         C8 { re: _mm512_sub_pd(a.re, b.re), im: _mm512_sub_pd(a.im, b.im) }
     }
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn mul(a: C8, b: C8) -> C8 {
         C8 {
             re: _mm512_sub_pd(_mm512_mul_pd(a.re, b.re), _mm512_mul_pd(a.im, b.im)),
@@ -212,7 +212,7 @@ mod c8 {
         }
     }
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn div(a: C8, b: C8) -> C8 {
         let n = _mm512_add_pd(_mm512_mul_pd(b.re, b.re), _mm512_mul_pd(b.im, b.im));
         C8 {
@@ -221,7 +221,7 @@ mod c8 {
         }
     }
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn scale(a: C8, c: f64) -> C8 {
         let c = _mm512_set1_pd(c);
         C8 { re: _mm512_mul_pd(a.re, c), im: _mm512_mul_pd(a.im, c) }
@@ -229,7 +229,7 @@ mod c8 {
     /// `elliptic::csqrt_select`: the principal root, and the lanes whose modulus would have
     /// needed hypot (squares outside [1e-290, 1e290]).
     #[inline]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,avx512dq")]
     pub(super) unsafe fn sqrt(z: C8) -> (C8, __mmask8) {
         let (a, b) = (z.re, z.im);
         let n = _mm512_add_pd(_mm512_mul_pd(a, a), _mm512_mul_pd(b, b));
@@ -254,7 +254,7 @@ mod c8 {
 /// `elliptic::rf_complex_select`, eight lanes: Carlson's R_F by five duplication steps and the
 /// fifth-order series, the same operations; the lanes any of whose square roots needed hypot.
 #[inline]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 unsafe fn rf_complex(args: [C8; 3], roots: [C8; 3]) -> (C8, __mmask8) {
     use c8::{add, cst, div, mul, scale, sqrt, sub};
     let [x0, y0, z0] = args;
@@ -297,8 +297,8 @@ unsafe fn rf_complex(args: [C8; 3], roots: [C8; 3]) -> (C8, __mmask8) {
 /// `scalar`.
 ///
 /// # Safety
-/// The CPU must have AVX-512F.
-#[target_feature(enable = "avx512f")]
+/// The CPU must have AVX-512F and DQ.
+#[target_feature(enable = "avx512f,avx512dq")]
 pub(super) unsafe fn conformal_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
     use crate::disc_square::squircle::RIM_ULPS;
     let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
@@ -351,7 +351,7 @@ mod tests {
     use super::*;
 
     fn have() -> bool {
-        std::arch::is_x86_feature_detected!("avx512f")
+        std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512dq")
     }
 
     #[test]
@@ -372,7 +372,7 @@ mod tests {
         }
         let mut o = vec![0.0; x.len()];
         for (c, r) in x.chunks(8).zip(o.chunks_mut(8)) {
-            // SAFETY: AVX-512F checked above; c and r hold 8 values.
+            // SAFETY: AVX-512F and DQ checked above; c and r hold 8 values.
             unsafe { _mm512_storeu_pd(r.as_mut_ptr(), sqrt_rounded(_mm512_loadu_pd(c.as_ptr()))) };
         }
         let bad: Vec<_> = x.iter().zip(&o).filter(|(a, b)| a.sqrt().to_bits() != b.to_bits()).take(5).collect();

@@ -169,7 +169,7 @@ fn from_square_point(sx: f64, sy: f64, north: bool, ok: bool) -> (f64, f64) {
     (pick(ok, x, f64::NAN), pick(ok, y, f64::NAN))
 }
 
-/// The forward with the conformal method on CPUs with AVX-512F, three passes a chunk: the
+/// The forward with the conformal method on CPUs with AVX-512 (F, DQ), three passes a chunk: the
 /// sphere points to their disc points ([`to_disc_point`]), the disc points to the hemisphere
 /// square by the hand-written AVX-512 kernel (batch/avx512.rs, the baseline's bits), then the
 /// square points onto the map ([`from_square_point`]), and the flagged points through `slow`.
@@ -197,7 +197,7 @@ fn conformal_staged(
         let (v, rest) = rest.split_at_mut(n);
         let (sx, sy) = rest.split_at_mut(n);
         let (mut north, mut ok, mut redo) = (vec![false; n], vec![false; n], vec![false; n]);
-        // SAFETY: the caller checked AVX-512F (simd::avx512).
+        // SAFETY: the caller checked AVX-512F and DQ (simd::avx512).
         unsafe {
             if degrees {
                 disc_points_avx512::<true>(a, b, u, v, &mut north, &mut ok, &mut redo, radius);
@@ -218,9 +218,9 @@ fn conformal_staged(
 /// The first pass of [`conformal_staged`], compiled for AVX-512 (the compiler vectorises it).
 ///
 /// # Safety
-/// The CPU must have AVX-512F.
+/// The CPU must have AVX-512F and DQ.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 #[allow(clippy::too_many_arguments)]
 unsafe fn disc_points_avx512<const DEG: bool>(
     a: &[f64],
@@ -240,9 +240,9 @@ unsafe fn disc_points_avx512<const DEG: bool>(
 /// The last pass of [`conformal_staged`], compiled for AVX-512.
 ///
 /// # Safety
-/// The CPU must have AVX-512F.
+/// The CPU must have AVX-512F and DQ.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,avx512dq")]
 unsafe fn onto_map_avx512(sx: &[f64], sy: &[f64], north: &[bool], ok: &[bool], oa: &mut [f64], ob: &mut [f64]) {
     for i in 0..sx.len().min(sy.len()).min(north.len()).min(ok.len()).min(oa.len()).min(ob.len()) {
         (oa[i], ob[i]) = from_square_point(sx[i], sy[i], north[i], ok[i]);
