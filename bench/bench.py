@@ -578,7 +578,7 @@ def write_report(path: Path, data: dict):
       "CPU. Where a loop does not vectorise (the generic code), the AVX2 copy gains nothing, which is why the "
       "earlier whole-crate `-C target-cpu=x86-64-v3` trial found no gain.")
     w("- `disc/elliptical` is bound by its square roots (two a point inverse, four forward), which cost the same "
-      "per lane at every register width; on CPUs with AVX-512F it runs hand-written kernels "
+      "per lane at every register width; on CPUs with AVX-512 (F and DQ) it runs hand-written kernels "
       "(crates/sds/src/batch/avx512.rs) whose square root is the 14-bit reciprocal estimate, two Newton steps and "
       "one fused correction: correctly rounded on every one of 2^24 tested arguments (a unit test), and the "
       "kernels give the baseline's bits (the dispatch test). So does the `disc/conformal` forward there: Carlson's "
