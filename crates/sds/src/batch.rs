@@ -101,25 +101,6 @@ fn disc_f32(u: f64, v: f64) -> (f32, f32) {
     (a, b)
 }
 
-/// Fill `oa[i], ob[i] = f(i)` for every index, in parallel chunks for large slices.
-fn fill2<O, F>(oa: &mut [O], ob: &mut [O], f: F)
-where
-    O: Send,
-    F: Fn(usize) -> (O, O) + Sync,
-{
-    let body = |(k, (oa, ob)): (usize, (&mut [O], &mut [O]))| {
-        let base = k * CHUNK;
-        for (j, (a, b)) in oa.iter_mut().zip(ob.iter_mut()).enumerate() {
-            (*a, *b) = f(base + j);
-        }
-    };
-    if oa.len() < PARALLEL_THRESHOLD {
-        oa.chunks_mut(CHUNK).zip(ob.chunks_mut(CHUNK)).enumerate().for_each(body);
-    } else {
-        oa.par_chunks_mut(CHUNK).zip(ob.par_chunks_mut(CHUNK)).enumerate().for_each(body);
-    }
-}
-
 /// Run `f` over paired inputs into paired outputs.
 #[inline]
 fn run2<I, O, F>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], f: F) -> Result<(), LengthMismatch>
@@ -300,6 +281,16 @@ pub mod simd {
         {
             false
         }
+    }
+
+    /// [`super::directions`] compiled for AVX2 + FMA.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA ([`avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn directions_avx2(x: &[f64], y: &[f64], z: &[f64], lon: &mut [f64], lat: &mut [f64], odd: &mut [bool]) {
+        super::directions(x, y, z, lon, lat, odd)
     }
 
     /// [`super::one_pass`] compiled for AVX2 + FMA.
@@ -655,10 +646,37 @@ impl Mapping {
         if y.len() != n || z.len() != n || oa.len() != n || ob.len() != n {
             return Err(LengthMismatch);
         }
-        fill2(oa, ob, |i| {
-            let (lon, lat) = xyz_to_lonlat(x[i], y[i], z[i]);
-            fast_forward(self, lon, lat)
-        });
+        // A chunk at a time: the directions to (lon, lat) by a branch-free pass (the rare vector
+        // it leaves, through xyz_to_lonlat), then the f64 kernel (the specialised ones where there
+        // are) on the chunk.
+        let body = |(((x, y), z), (oa, ob)): (((&[f64], &[f64]), &[f64]), (&mut [f64], &mut [f64]))| {
+            let n = x.len();
+            let mut buf = vec![0.0f64; 2 * n];
+            let (lon, lat) = buf.split_at_mut(n);
+            let mut odd = vec![false; n];
+            #[cfg(target_arch = "x86_64")]
+            if simd::avx2() {
+                // SAFETY: the CPU has AVX2 and FMA, checked at run time.
+                unsafe { simd::directions_avx2(x, y, z, lon, lat, &mut odd) };
+            } else {
+                directions(x, y, z, lon, lat, &mut odd);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            directions(x, y, z, lon, lat, &mut odd);
+            for i in 0..n {
+                if odd[i] {
+                    (lon[i], lat[i]) = xyz_to_lonlat(x[i], y[i], z[i]);
+                }
+            }
+            let _ = self.forward_f64(lon, lat, oa, ob, false);
+        };
+        let chunks = x.chunks(CHUNK).zip(y.chunks(CHUNK)).zip(z.chunks(CHUNK));
+        if n < PARALLEL_THRESHOLD {
+            chunks.zip(oa.chunks_mut(CHUNK).zip(ob.chunks_mut(CHUNK))).for_each(body);
+        } else {
+            let chunks = x.par_chunks(CHUNK).zip(y.par_chunks(CHUNK)).zip(z.par_chunks(CHUNK));
+            chunks.zip(oa.par_chunks_mut(CHUNK).zip(ob.par_chunks_mut(CHUNK))).for_each(body);
+        }
         Ok(())
     }
 
@@ -769,6 +787,34 @@ pub fn xyz_to_lonlat(x: f64, y: f64, z: f64) -> (f64, f64) {
     (lon, lat)
 }
 
+/// [`xyz_to_lonlat_fast`] over slices (their common length).
+#[inline(always)]
+fn directions(x: &[f64], y: &[f64], z: &[f64], lon: &mut [f64], lat: &mut [f64], odd: &mut [bool]) {
+    let n = x.len().min(y.len()).min(z.len()).min(lon.len()).min(lat.len()).min(odd.len());
+    for i in 0..n {
+        (lon[i], lat[i], odd[i]) = xyz_to_lonlat_fast(x[i], y[i], z[i]);
+    }
+}
+
+/// [`xyz_to_lonlat`] without a branch, for the slice kernels: lat = atan2(z, h) and
+/// lon = atan2(y, x) with h = sqrt(x^2 + y^2) and fastmath's atan2 (within 2 ulp of the libm's),
+/// and whether the vector is one it leaves to [`xyz_to_lonlat`]: not finite, or with x^2 + y^2
+/// or z^2 outside [1e-290, 1e290] where hypot's scaling matters (the zero vector, tiny and huge
+/// ones; a pole's (0, 0, z) is fine).
+#[inline(always)]
+fn xyz_to_lonlat_fast(x: f64, y: f64, z: f64) -> (f64, f64, bool) {
+    use fastmath::{atan2_nofallback, mask, pick};
+    let h2 = x * x + y * y;
+    let z2 = z * z;
+    let h = h2.sqrt();
+    let lat = atan2_nofallback(z, h);
+    let lon = atan2_nofallback(y, x);
+    let lon = pick(mask(h == 0.0), 0.0, pick(mask(lon <= -core::f64::consts::PI), -lon, lon));
+    let h_fine = (h2 >= 1e-290 && h2 <= 1e290) || h2 == 0.0;
+    let z_fine = (z2 >= 1e-290 && z2 <= 1e290) || (z2 == 0.0 && h2 != 0.0);
+    (lon, lat, !(h_fine && z_fine && (h2 != 0.0 || z2 != 0.0)))
+}
+
 /// (lon, lat) in radians to the unit vector; exact at the poles.
 #[inline]
 pub fn lonlat_to_xyz(lon: f64, lat: f64) -> (f64, f64, f64) {
@@ -823,6 +869,39 @@ mod tests {
             }
         }
         assert_eq!((u[1].to_bits(), v[1].to_bits()), (0f64.to_bits(), (-0f64).to_bits()));
+    }
+
+    /// forward_xyz on slices (the branch-free direction pass, then the kernels) against the
+    /// scalar chain xyz_to_lonlat + Mapping::forward: NaN at the same vectors, values within a
+    /// few ulp; random directions of every size and the awkward ones.
+    #[test]
+    fn forward_xyz_slices_match_the_scalar_chain() {
+        let mut s = 3u64;
+        let mut unit = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut v: Vec<(f64, f64, f64)> = (0..200_000).map(|i| {
+            let k = 10f64.powi((i % 7) as i32 * 50 - 150);
+            (unit() * k, unit() * k, unit() * k)
+        }).collect();
+        v.extend([(0.0, 0.0, 1.0), (0.0, 0.0, -3.0), (-0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (-1.0, -0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 0.0, 0.0)]);
+        v.extend([(1e-200, 0.0, 0.0), (0.0, 1e-310, 0.0), (1e300, 1e300, 1e300), (f64::MAX, f64::MAX, 0.0), (f64::NAN, 0.0, 1.0), (f64::INFINITY, 0.0, 0.0), (0.0, 0.0, 1e-200), (3.0, -4.0, 1e-170)]);
+        for spec in ["quincuncial/lambert/shirley", "sphere/lambert", "hemisphere/stereographic", "quincuncial/stereographic/conformal", "hemisphere/lambert/shirley,lat0=30,lon0=10"] {
+            let m = parse(spec).unwrap();
+            let (x, y, z): (Vec<f64>, Vec<f64>, Vec<f64>) = (v.iter().map(|t| t.0).collect(), v.iter().map(|t| t.1).collect(), v.iter().map(|t| t.2).collect());
+            let (mut a, mut b) = (vec![0.0; v.len()], vec![0.0; v.len()]);
+            m.forward_xyz_f64(&x, &y, &z, &mut a, &mut b).unwrap();
+            for i in 0..v.len() {
+                let (lon, lat) = xyz_to_lonlat(x[i], y[i], z[i]);
+                let (p, q) = m.forward(lon, lat);
+                assert_eq!(p.is_nan(), a[i].is_nan(), "{spec} {:?}: ({}, {}) vs ({p}, {q})", v[i], a[i], b[i]);
+                if !p.is_nan() {
+                    let e = (a[i] - p).abs().max((b[i] - q).abs());
+                    assert!(e <= 1e-13, "{spec} {:?}: ({}, {}) vs ({p}, {q})", v[i], a[i], b[i]);
+                }
+            }
+        }
     }
 
     #[test]
