@@ -466,6 +466,7 @@ pub(crate) mod hemi {
     }
 }
 
+mod hemisphere_square;
 mod quincuncial;
 
 /// `$body` with `$k` bound to the method `$m` as a constant, one copy per method: the loop inside
@@ -515,6 +516,9 @@ impl Mapping {
         if let Some(done) = quincuncial::forward_f64(self, a, b, oa, ob, degrees) {
             return done;
         }
+        if let Some(done) = hemisphere_square::forward_f64(self, a, b, oa, ob, degrees) {
+            return done;
+        }
         if let Some(done) = sphere::forward_f64(self, a, b, oa, ob, degrees) {
             return done;
         }
@@ -545,6 +549,9 @@ impl Mapping {
                 else per_method!(m, K => run2(a, b, oa, ob, |x, y| disc_inverse(K, x, y))));
         }
         if let Some(done) = quincuncial::inverse_f64(self, a, b, oa, ob, degrees) {
+            return done;
+        }
+        if let Some(done) = hemisphere_square::inverse_f64(self, a, b, oa, ob, degrees) {
             return done;
         }
         if let Some(done) = sphere::inverse_f64(self, a, b, oa, ob, degrees) {

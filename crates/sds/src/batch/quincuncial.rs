@@ -38,7 +38,7 @@
 use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use super::fastmath::{atan2_nofallback, mask, pick, sin_cos_nofallback};
-use super::{fast_forward, fast_inverse, in_disc, in_square, run2_two_pass, sphere_in, sphere_out, LengthMismatch};
+use super::{fast_forward, fast_inverse, in_disc, in_square, run2_two_pass, sphere_out, LengthMismatch};
 use crate::disc_square::Method;
 use crate::layout::aspect::Aspect;
 use crate::mapping::{Layout, Mapping};
@@ -61,13 +61,7 @@ pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
         // again, so that lon and lon + 360 k give the same bits; the generic code only where the
         // main pass flags the reduced point too.
         let slow = |lon: f64, lat: f64| {
-            let (lon, lat) = sphere_in(lon, lat, degrees);
-            let lon = if lon.abs() > 8.0 * PI && lon.is_finite() {
-                let (s, c) = lon.sin_cos();
-                s.atan2(c)
-            } else {
-                lon
-            };
+            let (lon, lat) = super::sphere::reduced(lon, lat, degrees);
             match forward_point::<false>(lon, lat, &radius, &to_square) {
                 (x, y, false) => (x, y),
                 _ => fast_forward(m, lon, lat),

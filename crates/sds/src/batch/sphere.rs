@@ -275,6 +275,21 @@ fn inverse_point<const DEG: bool>(u: f64, v: f64, colat: &impl Fn(f64, f64, f64,
     (pick(ok, lon, f64::NAN), pick(ok, lat, f64::NAN), redo)
 }
 
+/// A sphere point in the caller's units to radians with its longitude reduced as the generic
+/// code reduces it (degrees mod 360 exactly, by `sphere_in`; radians beyond 8 pi through the
+/// libm's sine and cosine, as `reduce_lon`): for a kernel's redo of a huge longitude, which then
+/// runs its main pass again, so that lon and lon + 360 k give the same bits.
+#[inline]
+pub(super) fn reduced(lon: f64, lat: f64, degrees: bool) -> (f64, f64) {
+    let (lon, lat) = super::sphere_in(lon, lat, degrees);
+    if lon.abs() > 8.0 * PI && lon.is_finite() {
+        let (s, c) = lon.sin_cos();
+        (s.atan2(c), lat)
+    } else {
+        (lon, lat)
+    }
+}
+
 /// `batch::sphere_out` for degrees with selects: poles exactly +-90, longitude in (-180, 180].
 #[inline(always)]
 pub(super) fn degrees_out(lon: f64, lat: f64) -> (f64, f64) {
