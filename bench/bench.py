@@ -564,8 +564,10 @@ def write_report(path: Path, data: dict):
       "The golden tests (1e-12 of mpmath) and the property tests run on the kernels.")
     w("- `disc/METHOD` loops are specialised per method (the method a constant inside the loop), so the small "
       "methods inline into straight-line code; the elliptical inverse vectorises.")
-    w("- Branch-free main passes: `disc/shirley`, `disc/squircle`, `disc/elliptical` both ways, the "
-      "`disc/conformal` inverse and the plain sphere/hemisphere <-> disc maps (batch/special.rs, batch/sphere.rs) "
+    w("- Branch-free main passes: `disc/shirley`, `disc/squircle`, `disc/elliptical`, `disc/conformal` both ways "
+      "(batch/special.rs), the plain sphere/hemisphere <-> disc maps (batch/sphere.rs), and the quincuncial and "
+      "`hemisphere/P/M` layouts composed of the two (batch/quincuncial.rs, batch/hemisphere_square.rs), all with "
+      "the north pole at the centre; unit-vector input goes through a branch-free direction pass into them. They "
       "compute every point with selects instead of branches, so the loops vectorise, and flag the rare points "
       "(next to a corner, the rim, a pole, huge or non-finite input, a rounding that left the domain) for a second "
       "pass through the generic code; the unit tests hold each to the generic code within a few ulp over millions "
