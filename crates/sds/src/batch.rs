@@ -21,11 +21,13 @@
 //! non-finite input, a rounding that left the domain); a second pass runs the generic code on
 //! those. They are `disc/METHOD` both ways for shirley, squircle, elliptical and the conformal
 //! (special.rs), the plain sphere and hemisphere maps with the north pole at the centre
-//! (sphere.rs), and the quincuncial layout composed of the two (quincuncial.rs); f32 sphere maps
-//! run through the f64 kernels a chunk at a time. Each file's tests hold its kernels to the
-//! generic code: the sphere maps to the bit, the methods within a few ulp (they regroup
-//! divisions). The loops are compiled twice, for baseline x86-64 and for AVX2 + FMA, chosen at
-//! run time ([`simd`]); the two give the same bits.
+//! (sphere.rs), and the quincuncial and `hemisphere/P/M` layouts composed of the two
+//! (quincuncial.rs, hemisphere_square.rs); f32 sphere maps run through the f64 kernels a chunk
+//! at a time, unit vectors through a branch-free direction pass into them. Each file's tests hold
+//! its kernels to the generic code: the sphere maps to the bit, the methods within a few ulp
+//! (they regroup divisions). The loops are compiled twice, for baseline x86-64 and for AVX2 +
+//! FMA, chosen at run time ([`simd`]); the two give the same bits. `disc/elliptical` and the
+//! conformal forward have hand-written AVX-512 kernels (avx512.rs), the same bits again.
 //!
 //! Threads: rayon's global pool, so `RAYON_NUM_THREADS` sets the number. One pool per process,
 //! shared by all its callers: per dask worker process set it to the cores that worker should use
