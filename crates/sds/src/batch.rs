@@ -37,7 +37,6 @@ pub mod fastmath;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
 mod special;
-mod sphere;
 
 use core::f64::consts::FRAC_PI_2;
 
@@ -470,6 +469,7 @@ pub(crate) mod hemi {
 
 mod hemisphere_square;
 mod quincuncial;
+mod sphere;
 
 /// `$body` with `$k` bound to the method `$m` as a constant, one copy per method: the loop inside
 /// then has no dispatch left, and the small methods' loops become straight-line code.

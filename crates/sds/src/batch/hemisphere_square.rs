@@ -24,19 +24,16 @@
 //! step gives the generic code's bits, the method step is within a few ulp of it
 //! (batch/special.rs), and so is the result (the tests below).
 
-use core::f64::consts::{FRAC_PI_2, PI};
+use core::f64::consts::FRAC_PI_2;
 
-use super::fastmath::{atan2_nofallback, mask, pick, sin_cos_nofallback};
-use super::{fast_forward, fast_inverse, in_disc, run2_two_pass, sphere_out, LengthMismatch};
+use super::fastmath::{mask, pick};
+use super::sphere::{disc_point, latitude, point_in, polar};
+use super::{fast_forward, fast_inverse, run2_two_pass, sphere_out, LengthMismatch};
 use crate::disc_square::Method;
 use crate::layout::aspect::Aspect;
 use crate::mapping::{Layout, Mapping};
 use crate::sphere_disc::Projection;
 
-/// The f64 pi/2's shortfall from the true pi/2 (`crate::sphere_disc`'s FRAC_PI_2_LO).
-const PIO2_LO: f64 = 6.123233995736766e-17;
-/// Below this max(|u|, |v|) (2^-500) the generic hypot scales its arguments: redone there.
-const HYPOT_SMALL: f64 = 3.054936363499605e-151;
 
 /// Forward on f64 slices, where specialised; `None` otherwise.
 pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], degrees: bool) -> Option<Result<(), LengthMismatch>> {
@@ -89,21 +86,9 @@ fn forward_point<const DEG: bool>(
     radius: &impl Fn(f64) -> f64,
     to_square: &impl Fn(f64, f64) -> (f64, f64, bool),
 ) -> (f64, f64, bool) {
-    let (lon, lat, ok, far) = if DEG {
-        // sphere_in; |lon| < 360 has lon % 360 = lon, larger ones are redone
-        let ok = (q.abs() <= 90.0) & p.is_finite();
-        (p.to_radians(), q.to_radians().clamp(-FRAC_PI_2, FRAC_PI_2), ok, !(p.abs() < 360.0))
-    } else {
-        (p, q, p.is_finite() & (q.abs() <= FRAC_PI_2), !(p.abs() <= 8.0 * PI))
-    };
+    let (lon, lat, ok, far) = point_in::<DEG>(p, q);
     let ok = ok & !(lat < 0.0);
-    // colatitude_of, the projection's radius, polar_to_disc
-    let t = FRAC_PI_2 - lat;
-    let theta = pick(mask(lat.abs() == FRAC_PI_2), t, t + PIO2_LO);
-    let r = radius(theta);
-    let (s, c) = sin_cos_nofallback(lon);
-    let (u, v) = (r * s, -(r * c));
-    let outside = !in_disc(u, v); // clamp_disc's rare pull: redone
+    let (u, v, outside) = disc_point(lon, lat, radius);
     let (x, y, corner) = to_square(u, v);
     let redo = ok & (far | outside | corner);
     let ok = mask(ok);
@@ -121,17 +106,11 @@ fn inverse_point<const DEG: bool>(
     let ok = a.abs() <= 1.0 && b.abs() <= 1.0; // in_square
     let (u, v, flagged) = to_disc(a, b);
     // disc_to_polar (the centre, where the longitude is 0, is among the tiny points redone)
-    let tiny = u.abs().max(v.abs()) < HYPOT_SMALL;
-    let r = (u * u + v * v).sqrt();
-    let lon = atan2_nofallback(u, -v);
-    let lon = pick(mask(lon <= -PI), lon + 2.0 * PI, lon);
+    let (_, r, lon, tiny) = polar(u, v);
     // rim_exact: the square's border is the rim, r = 1 exactly
     let r = pick(mask(a.abs() == 1.0 || b.abs() == 1.0), 1.0, r);
-    // latitude_of the colatitude, then from_centre: clamp_lat, longitude 0 at the pole
-    let theta = colat(r);
-    let lat = FRAC_PI_2 - theta;
-    let lat = pick(mask(theta == 0.0), lat, lat + PIO2_LO);
-    let lat = pick(mask(lat > FRAC_PI_2), FRAC_PI_2, lat);
+    // latitude_of the colatitude, then from_centre: longitude 0 at the pole
+    let lat = latitude(colat(r));
     let lon = pick(mask(lat == FRAC_PI_2), 0.0, lon);
     let (lon, lat) = if DEG { super::sphere::degrees_out(lon, lat) } else { (lon, lat) };
     let redo = ok & (flagged | tiny);

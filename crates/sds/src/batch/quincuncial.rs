@@ -37,17 +37,14 @@
 
 use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use super::fastmath::{atan2_nofallback, mask, pick, sin_cos_nofallback};
-use super::{fast_forward, fast_inverse, in_disc, in_square, run2_two_pass, sphere_out, LengthMismatch};
+use super::fastmath::{mask, pick};
+use super::sphere::{disc_point, latitude, point_in, polar};
+use super::{fast_forward, fast_inverse, in_square, run2_two_pass, sphere_out, LengthMismatch};
 use crate::disc_square::Method;
 use crate::layout::aspect::Aspect;
 use crate::mapping::{Layout, Mapping};
 use crate::sphere_disc::Projection;
 
-/// The f64 pi/2's shortfall from the true pi/2 (`crate::sphere_disc`'s FRAC_PI_2_LO).
-const PIO2_LO: f64 = 6.123233995736766e-17;
-/// Below this max(|u|, |v|) (2^-500) the generic hypot scales its arguments: redone there.
-const HYPOT_SMALL: f64 = 3.054936363499605e-151;
 
 /// Forward on f64 slices, where specialised; `None` otherwise.
 pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], degrees: bool) -> Option<Result<(), LengthMismatch>> {
@@ -131,22 +128,10 @@ fn forward_point<const DEG: bool>(
 /// (u, v, north, in the domain, to redo).
 #[inline(always)]
 fn to_disc_point<const DEG: bool>(p: f64, q: f64, radius: &impl Fn(f64) -> f64) -> (f64, f64, bool, bool, bool) {
-    let (lon, lat, ok, far) = if DEG {
-        // sphere_in; |lon| < 360 has lon % 360 = lon, larger ones are redone
-        let ok = (q.abs() <= 90.0) & p.is_finite();
-        (p.to_radians(), q.to_radians().clamp(-FRAC_PI_2, FRAC_PI_2), ok, !(p.abs() < 360.0))
-    } else {
-        (p, q, p.is_finite() & (q.abs() <= FRAC_PI_2), !(p.abs() <= 8.0 * PI))
-    };
+    let (lon, lat, ok, far) = point_in::<DEG>(p, q);
     let north = lat >= 0.0;
     let lat = pick(mask(north), lat, -lat);
-    // colatitude_of, the projection's radius, polar_to_disc at lon + pi/4
-    let t = FRAC_PI_2 - lat;
-    let theta = pick(mask(lat.abs() == FRAC_PI_2), t, t + PIO2_LO);
-    let r = radius(theta);
-    let (s, c) = sin_cos_nofallback(lon + FRAC_PI_4);
-    let (u, v) = (r * s, -(r * c));
-    let outside = !in_disc(u, v); // clamp_disc's rare pull: redone
+    let (u, v, outside) = disc_point(lon + FRAC_PI_4, lat, radius);
     (u, v, north, ok, ok & (far | outside))
 }
 
@@ -258,20 +243,14 @@ fn inverse_point<const DEG: bool>(
     let (x, y) = (pick(n, a, fx), pick(n, b, fy));
     let (sx, sy) = (unit(x - y), unit(x + y));
     let (u, v, flagged) = to_disc(sx, sy);
-    // disc_to_polar (the centre, where the longitude is 0, is among the tiny points redone)
-    let tiny = u.abs().max(v.abs()) < HYPOT_SMALL;
-    let r = (u * u + v * v).sqrt();
-    let lon = atan2_nofallback(u, -v);
-    let lon = pick(mask(lon <= -PI), lon + 2.0 * PI, lon);
+    // disc_to_polar (the centre, where the longitude is 0, is among the tiny points redone) and
     // latitude_of the projection's colatitude, then the layout's longitude offset and hemisphere
-    let theta = colat(r);
-    let lat = FRAC_PI_2 - theta;
-    let lat = pick(mask(theta == 0.0), lat, lat + PIO2_LO);
-    let lon = lon - FRAC_PI_4;
+    let (_, r, lon, tiny) = polar(u, v);
+    let lat = latitude(colat(r));
     let lat = pick(n, lat, -lat);
-    // from_centre: clamp_lat, longitude 0 at a pole, wrap_lon: lon - pi/4 lies in (-5pi/4, 3pi/4],
-    // so the wrap adds 2 pi below -pi (wrap_lon's k = -1); its rounding fix-ups are redone
-    let lat = pick(mask(lat > FRAC_PI_2), FRAC_PI_2, pick(mask(lat < -FRAC_PI_2), -FRAC_PI_2, lat));
+    let lon = lon - FRAC_PI_4;
+    // from_centre: longitude 0 at a pole, wrap_lon: lon - pi/4 lies in (-5pi/4, 3pi/4], so the
+    // wrap adds 2 pi below -pi (wrap_lon's k = -1); its rounding fix-ups are redone
     let low = lon <= -PI;
     let w = pick(mask(low), lon - (-2.0 * PI), lon);
     let odd = (w <= -PI) | (w > PI);

@@ -44,11 +44,13 @@
 //! conservative: there theta rounds to 0, so the latitude is the pole and the longitude 0
 //! whichever way r was computed.)
 //!
-//! The projections' radius r_p and colatitude theta_p are written out in the closures of
-//! [`forward_f64`] and [`inverse_f64`], operation for operation as `Projection::hemisphere_*` and
-//! `Projection::sphere_*` in `crate::sphere_disc` compute them (the `Real::scale(c)` there is a
+//! The projections' radius r_p and colatitude theta_p are, operation for operation,
+//! `Projection::hemisphere_*` (from `with_hemisphere!` in batch.rs, which the quincuncial and
+//! hemisphere-square kernels share) and `Projection::sphere_*` (the closures of [`forward_f64`]
+//! and [`inverse_f64`]) as `crate::sphere_disc` computes them (the `Real::scale(c)` there is a
 //! product by c; fastmath's `atan x` is `atan2(x, 1)`, its `asin x`
-//! `atan2(x, sqrt((1 - x)(1 + x)))`, its `tan x` `sin x / cos x`).
+//! `atan2(x, sqrt((1 - x)(1 + x)))`, its `tan x` `sin x / cos x`). The steps shared with those
+//! kernels are here too: [`point_in`], [`disc_point`], [`polar`], [`latitude`].
 //!
 //! The tests below hold every specialised spec, both directions, radians and degrees, to the
 //! generic kernel bit for bit, over uniform points and the seams (poles, equator, meridians m pi/4
@@ -58,11 +60,11 @@
 //! Speed (one thread, 16384 points, f64, on the development machine): 2x the generic loop with
 //! baseline SSE2 code, 3.5 to 5x with the AVX2 copy (see [`run`]).
 
-use core::f64::consts::{FRAC_PI_2, PI, SQRT_2};
+use core::f64::consts::{FRAC_PI_2, PI};
 
 use super::fastmath::{atan2_nofallback, mask, pick, sin_cos_nofallback};
+use super::hemi::{atan, sin, tan};
 use super::{fast_forward, fast_inverse, sphere_in, sphere_out, LengthMismatch};
-use crate::eft::two_prod_err;
 use crate::layout::aspect::Aspect;
 use crate::mapping::{Layout, Mapping};
 use crate::sphere_disc::Projection;
@@ -71,9 +73,9 @@ use crate::sphere_disc::Projection;
 use super::fastmath::Fast;
 
 /// The f64 pi/2's shortfall from the true pi/2 (`crate::sphere_disc`'s FRAC_PI_2_LO).
-const PIO2_LO: f64 = 6.123233995736766e-17;
+pub(super) const PIO2_LO: f64 = 6.123233995736766e-17;
 /// Below this max(|u|, |v|) (2^-500) the generic hypot scales its arguments: redone there.
-const HYPOT_SMALL: f64 = 3.054936363499605e-151;
+pub(super) const HYPOT_SMALL: f64 = 3.054936363499605e-151;
 
 /// Forward on f64 slices, where specialised; `None` otherwise.
 pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], degrees: bool) -> Option<Result<(), LengthMismatch>> {
@@ -85,19 +87,7 @@ pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
         Layout::Sphere(Projection::Lambert, None) => forward_with::<false>(m, a, b, oa, ob, degrees, #[inline(always)] |t| sin(t * 0.5)),
         Layout::Sphere(Projection::HarmonicMean, None) => forward_with::<false>(m, a, b, oa, ob, degrees, #[inline(always)] |t| tan(t * 0.25)),
         Layout::Sphere(Projection::Equidistant, None) => forward_with::<false>(m, a, b, oa, ob, degrees, #[inline(always)] |t| t * (1.0 / PI)),
-        Layout::Hemisphere(Projection::Lambert, None) => forward_with::<true>(m, a, b, oa, ob, degrees, #[inline(always)] |t| sin(t * 0.5) * SQRT_2),
-        Layout::Hemisphere(Projection::Stereographic, None) => forward_with::<true>(m, a, b, oa, ob, degrees, #[inline(always)] |t| tan(t * 0.5)),
-        Layout::Hemisphere(Projection::HarmonicMean, None) => {
-            forward_with::<true>(m, a, b, oa, ob, degrees, #[inline(always)] |t| tan(t * 0.25) * (1.0 + SQRT_2))
-        }
-        Layout::Hemisphere(Projection::Mixture { beta }, None) => {
-            let k = (1.0 + beta).sqrt();
-            forward_with::<true>(m, a, b, oa, ob, degrees, #[inline(always)] move |t| {
-                let t = tan(t * 0.5);
-                (t * k) / (1.0 + (t * t) * beta).sqrt()
-            })
-        }
-        Layout::Hemisphere(Projection::Equidistant, None) => forward_with::<true>(m, a, b, oa, ob, degrees, #[inline(always)] |t| t * (2.0 / PI)),
+        Layout::Hemisphere(p, None) => with_hemisphere!(p, radius, _colat => forward_with::<true>(m, a, b, oa, ob, degrees, radius)),
         _ => return None,
     };
     Some(done)
@@ -116,63 +106,18 @@ pub(super) fn inverse_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
             // 2 atan2(r, sqrt(1 - u^2 - v^2)) with 1 - u^2 - v^2 from the exact squares (as the
             // generic code: w + (exact - w)). Both are atan2(r, sqrt(c)), c selected.
             let w = 1.0 - n2;
-            let exact = one_minus_norm2(u, v).max(0.0);
+            let exact = crate::eft::one_minus_norm2(u, v).max(0.0);
             let c = pick(mask(r <= 0.7), (1.0 - r) * (1.0 + r), w + (exact - w));
             upto(atan2_nofallback(r, c.sqrt()) * 2.0, PI)
         }),
         Layout::Sphere(Projection::HarmonicMean, None) => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| upto(atan(r) * 4.0, PI)),
         Layout::Sphere(Projection::Equidistant, None) => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| upto(r * PI, PI)),
-        Layout::Hemisphere(Projection::Lambert, None) => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| {
-            // 2 asin(r / sqrt2); r <= 1, so the argument is below 1 and asin never NaN
-            let x = r * (1.0 / SQRT_2);
-            upto(atan2_nofallback(x, ((1.0 - x) * (1.0 + x)).sqrt()) * 2.0, FRAC_PI_2)
-        }),
-        Layout::Hemisphere(Projection::Stereographic, None) => {
-            inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| upto(atan(r) * 2.0, FRAC_PI_2))
-        }
-        Layout::Hemisphere(Projection::HarmonicMean, None) => {
-            inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| upto(atan(r * (SQRT_2 - 1.0)) * 4.0, FRAC_PI_2))
-        }
-        Layout::Hemisphere(Projection::Mixture { beta }, None) => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] move |_, _, _, r| {
-            let one_minus_r2 = (1.0 - r) * (1.0 + r);
-            upto(atan(r / (1.0 + one_minus_r2 * beta).sqrt()) * 2.0, FRAC_PI_2)
-        }),
-        Layout::Hemisphere(Projection::Equidistant, None) => {
-            inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| upto(r * FRAC_PI_2, FRAC_PI_2))
+        Layout::Hemisphere(p, None) => {
+            with_hemisphere!(p, _radius, colat => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] move |_, _, _, r| colat(r)))
         }
         _ => return None,
     };
     Some(done)
-}
-
-#[inline(always)]
-fn sin(x: f64) -> f64 {
-    sin_cos_nofallback(x).0
-}
-
-/// fastmath's tan (sin / cos) on the branch-free sin_cos.
-#[inline(always)]
-fn tan(x: f64) -> f64 {
-    let (s, c) = sin_cos_nofallback(x);
-    s / c
-}
-
-/// fastmath's atan x = atan2(x, 1), branch-free.
-#[inline(always)]
-fn atan(x: f64) -> f64 {
-    atan2_nofallback(x, 1.0)
-}
-
-/// [`crate::eft::one_minus_norm2`] (`1 - u^2 - v^2` from the exact squares), the same
-/// operations with its one test a select: inlined into the loop whatever the inliner decides for
-/// the original (which, not inlined into the AVX2 copy, cost a call per point there).
-#[inline(always)]
-fn one_minus_norm2(u: f64, v: f64) -> f64 {
-    let (pu, pv) = (u * u, v * v);
-    let (eu, ev) = (two_prod_err(u, u, pu), two_prod_err(v, v, pv));
-    let order = mask(pu >= pv);
-    let (big, small) = (pick(order, pu, pv), pick(order, pv, pu));
-    ((1.0 - big) - small) - (eu + ev)
 }
 
 /// `theta`, or `top` where it is above (the colatitude clamps).
@@ -229,44 +174,69 @@ fn inverse_with(
 /// generic forward's steps with selects for its tests.
 #[inline(always)]
 fn forward_point<const DEG: bool, const HEMI: bool>(p: f64, q: f64, radius: &impl Fn(f64) -> f64) -> (f64, f64, bool) {
-    let (lon, lat, ok, far) = if DEG {
-        // sphere_in; |lon| < 360 has lon % 360 = lon, larger ones are redone
+    let (lon, lat, ok, far) = point_in::<DEG>(p, q);
+    let ok = if HEMI { ok & !(lat < 0.0) } else { ok };
+    let (u, v, outside) = disc_point(lon, lat, radius);
+    let redo = ok & (far | outside);
+    let ok = mask(ok);
+    (pick(ok, u, f64::NAN), pick(ok, v, f64::NAN), redo)
+}
+
+/// The caller's sphere point as the generic code takes it (`sphere_in`, `forward_centre`): lon
+/// and lat in radians, whether it is in the domain (finite lon, |lat| <= pi/2, or 90 degrees),
+/// and whether its longitude needs the reduction the main pass leaves out (|lon| > 8 pi,
+/// `reduce_lon`; in degrees |lon| >= 360, below which `lon % 360` is lon).
+#[inline(always)]
+pub(super) fn point_in<const DEG: bool>(p: f64, q: f64) -> (f64, f64, bool, bool) {
+    if DEG {
         let ok = (q.abs() <= 90.0) & p.is_finite();
         (p.to_radians(), q.to_radians().clamp(-FRAC_PI_2, FRAC_PI_2), ok, !(p.abs() < 360.0))
     } else {
-        // forward_centre; reduce_lon (|lon| > 8 pi) is redone
         (p, q, p.is_finite() & (q.abs() <= FRAC_PI_2), !(p.abs() <= 8.0 * PI))
-    };
-    let ok = if HEMI { ok & !(lat < 0.0) } else { ok };
-    // colatitude_of
+    }
+}
+
+/// The disc point of (lon, lat) for the projection's radius r(theta): `colatitude_of`, the
+/// radius, `polar_to_disc`; and whether rounding left it outside the disc (the generic code's
+/// rare `clamp_disc` pull, which the main pass leaves to the redo).
+#[inline(always)]
+pub(super) fn disc_point(lon: f64, lat: f64, radius: &impl Fn(f64) -> f64) -> (f64, f64, bool) {
     let t = FRAC_PI_2 - lat;
     let theta = pick(mask(lat.abs() == FRAC_PI_2), t, t + PIO2_LO);
     let r = radius(theta);
-    // polar_to_disc; clamp_disc's rare pull is redone
     let (s, c) = sin_cos_nofallback(lon);
     let (u, v) = (r * s, -(r * c));
-    let redo = ok & (far | !(u * u + v * v <= 1.0));
-    let ok = mask(ok);
-    (pick(ok, u, f64::NAN), pick(ok, v, f64::NAN), redo)
+    (u, v, !(u * u + v * v <= 1.0))
+}
+
+/// `disc_to_polar` of a disc point: u^2 + v^2, the radius (hypot unscaled, which it is for
+/// max(|u|, |v|) >= 2^-500), the longitude atan2(u, -v) in (-pi, pi], and whether the point is
+/// that close to the centre (then the generic code's scaling and its longitude 0 there: redo).
+#[inline(always)]
+pub(super) fn polar(u: f64, v: f64) -> (f64, f64, f64, bool) {
+    let n2 = u * u + v * v;
+    let tiny = u.abs().max(v.abs()) < HYPOT_SMALL;
+    let lon = atan2_nofallback(u, -v);
+    (n2, n2.sqrt(), pick(mask(lon <= -PI), lon + 2.0 * PI, lon), tiny)
+}
+
+/// `latitude_of` a colatitude in [0, pi], then `clamp_lat`.
+#[inline(always)]
+pub(super) fn latitude(theta: f64) -> f64 {
+    let lat = FRAC_PI_2 - theta;
+    let lat = pick(mask((theta == 0.0) | (theta == PI)), lat, lat + PIO2_LO);
+    pick(mask(lat > FRAC_PI_2), FRAC_PI_2, pick(mask(lat < -FRAC_PI_2), -FRAC_PI_2, lat))
 }
 
 /// One disc point (u, v) -> (lon, lat) and whether to redo it (see the module comment): the
 /// generic inverse's steps with selects for its tests.
 #[inline(always)]
 fn inverse_point<const DEG: bool>(u: f64, v: f64, colat: &impl Fn(f64, f64, f64, f64) -> f64) -> (f64, f64, bool) {
-    // from_map, then disc_to_polar: hypot is sqrt(u^2 + v^2) unscaled for max(|u|, |v|) >= 2^-500
-    let n2 = u * u + v * v;
+    // from_map, then disc_to_polar and latitude_of
+    let (n2, r, lon, tiny) = polar(u, v);
     let ok = n2 <= 1.0;
-    let tiny = u.abs().max(v.abs()) < HYPOT_SMALL;
-    let r = n2.sqrt();
-    let lon = atan2_nofallback(u, -v);
-    let lon = pick(mask(lon <= -PI), lon + 2.0 * PI, lon);
-    // latitude_of
-    let theta = colat(u, v, n2, r);
-    let lat = FRAC_PI_2 - theta;
-    let lat = pick(mask((theta == 0.0) | (theta == PI)), lat, lat + PIO2_LO);
-    // from_centre: clamp_lat, longitude 0 at a pole, wrap_lon (redone if it would act)
-    let lat = pick(mask(lat > FRAC_PI_2), FRAC_PI_2, pick(mask(lat < -FRAC_PI_2), -FRAC_PI_2, lat));
+    let lat = latitude(colat(u, v, n2, r));
+    // from_centre: longitude 0 at a pole, wrap_lon (redone if it would act)
     let wrap = (lon > PI) | (lon <= -PI);
     let lon = pick(mask(lat.abs() == FRAC_PI_2), 0.0, lon);
     let (lon, lat) = if DEG { degrees_out(lon, lat) } else { (lon, lat) };
