@@ -188,6 +188,30 @@ fn one_pass<I: Copy, O, F: Fn(I, I) -> (O, O)>(a: &[I], b: &[I], oa: &mut [O], o
     }
 }
 
+/// An AVX-512 kernel of avx512.rs over one chunk, its rare points through the given function.
+#[cfg(target_arch = "x86_64")]
+type Avx512Kernel = unsafe fn(&[f64], &[f64], &mut [f64], &mut [f64], &dyn Fn(f64, f64) -> (f64, f64));
+
+/// `kernel` over every chunk where the CPU has AVX-512 (F and DQ): the kernel's rare points
+/// through `main`, the baseline's main pass, or where that flags them too, the generic `exact`;
+/// `None` without AVX-512 (or with the SIMD copies turned off).
+#[cfg(target_arch = "x86_64")]
+fn run2_avx512<M, E>(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], kernel: Avx512Kernel, main: M, exact: E) -> Option<Result<(), LengthMismatch>>
+where
+    M: Fn(f64, f64) -> (f64, f64, bool) + Sync,
+    E: Fn(f64, f64) -> (f64, f64) + Sync,
+{
+    if !simd::avx512() {
+        return None;
+    }
+    let scalar = |p: f64, q: f64| match main(p, q) {
+        (x, y, false) => (x, y),
+        _ => exact(p, q),
+    };
+    // SAFETY: the CPU has AVX-512F and DQ, checked by simd::avx512.
+    Some(run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { kernel(a, b, oa, ob, &scalar) }))
+}
+
 /// The two passes of [`run2_two_pass`] over one chunk (at most [`CHUNK`] points).
 #[inline(always)]
 fn two_pass<I, O, F, E>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], fast: &F, exact: &E)
@@ -491,25 +515,14 @@ impl Mapping {
         if let Layout::DiscSquare(Method::Shirley) = self.layout {
             return run2_simd(a, b, oa, ob, special::shirley_disc_to_square_or_nan);
         }
+        // The disc methods bound by their square roots and divisions: AVX-512 kernels (avx512.rs)
         #[cfg(target_arch = "x86_64")]
-        if self.layout == Layout::DiscSquare(Method::Elliptical) && simd::avx512() {
-            // bound by the square roots: AVX-512's, correctly rounded as the IEEE one (avx512.rs)
-            let scalar = |u: f64, v: f64| match special::elliptical_disc_to_square(u, v) {
-                (x, y, false) => (x, y),
-                _ => disc_forward(Method::Elliptical, u, v),
-            };
-            // SAFETY: the CPU has AVX-512F and DQ, checked by simd::avx512.
-            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::elliptical_disc_to_square(a, b, oa, ob, &scalar) });
-        }
-        #[cfg(target_arch = "x86_64")]
-        if self.layout == Layout::DiscSquare(Method::Conformal) && simd::avx512() {
-            // fifty divisions and square roots a point, in a chain that does not vectorise by itself
-            let scalar = |u: f64, v: f64| match special::conformal_disc_to_square(u, v) {
-                (x, y, false) => (x, y),
-                _ => disc_forward(Method::Conformal, u, v),
-            };
-            // SAFETY: the CPU has AVX-512F and DQ, checked by simd::avx512.
-            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::conformal_disc_to_square(a, b, oa, ob, &scalar) });
+        if let Some(done) = match self.layout {
+            Layout::DiscSquare(Method::Elliptical) => run2_avx512(a, b, oa, ob, avx512::elliptical_disc_to_square, special::elliptical_disc_to_square, |u, v| disc_forward(Method::Elliptical, u, v)),
+            Layout::DiscSquare(Method::Conformal) => run2_avx512(a, b, oa, ob, avx512::conformal_disc_to_square, special::conformal_disc_to_square, |u, v| disc_forward(Method::Conformal, u, v)),
+            _ => None,
+        } {
+            return done;
         }
         if let Layout::DiscSquare(m) = self.layout {
             return with_disc_fast!(forward m, fast => run2_two_pass(a, b, oa, ob, fast, |u, v| disc_forward(m, u, v));
@@ -537,14 +550,12 @@ impl Mapping {
     /// Inverse on f64 slices. Sphere outputs in radians, or degrees if `degrees`.
     pub fn inverse_f64(&self, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
         #[cfg(target_arch = "x86_64")]
-        if self.layout == Layout::DiscSquare(Method::Elliptical) && simd::avx512() {
-            // bound by the square roots: AVX-512's, correctly rounded as the IEEE one (avx512.rs)
-            let scalar = |x: f64, y: f64| match special::elliptical_square_to_disc(x, y) {
-                (u, v, false) => (u, v),
-                _ => disc_inverse(Method::Elliptical, x, y),
-            };
-            // SAFETY: the CPU has AVX-512F and DQ, checked by simd::avx512.
-            return run2_chunks(a, b, oa, ob, |a, b, oa, ob| unsafe { avx512::elliptical_square_to_disc(a, b, oa, ob, &scalar) });
+        if self.layout == Layout::DiscSquare(Method::Elliptical) {
+            // bound by its square roots: the AVX-512 kernel (avx512.rs)
+            let exact = |x, y| disc_inverse(Method::Elliptical, x, y);
+            if let Some(done) = run2_avx512(a, b, oa, ob, avx512::elliptical_square_to_disc, special::elliptical_square_to_disc, exact) {
+                return done;
+            }
         }
         if let Layout::DiscSquare(m) = self.layout {
             return with_disc_fast!(inverse m, fast => run2_two_pass(a, b, oa, ob, fast, |x, y| disc_inverse(m, x, y));

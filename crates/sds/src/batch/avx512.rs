@@ -20,7 +20,7 @@ use core::arch::x86_64::*;
 
 /// The lanes of `mask` among the eight points from `i`, through `scalar`.
 #[inline(always)]
-fn redo_lanes(mask: __mmask8, i: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+fn redo_lanes(mask: __mmask8, i: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &dyn Fn(f64, f64) -> (f64, f64)) {
     if mask != 0 {
         for j in 0..8 {
             if mask & (1 << j) != 0 {
@@ -32,7 +32,7 @@ fn redo_lanes(mask: __mmask8, i: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob
 
 /// The points from `full` on (fewer than eight), through `scalar`.
 #[inline(always)]
-fn redo_tail(full: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+fn redo_tail(full: usize, a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &dyn Fn(f64, f64) -> (f64, f64)) {
     for j in full..a.len().min(b.len()).min(oa.len()).min(ob.len()) {
         (oa[j], ob[j]) = scalar(a[j], b[j]);
     }
@@ -64,7 +64,7 @@ unsafe fn sqrt_rounded(x: __m512d) -> __m512d {
 /// # Safety
 /// The CPU must have AVX-512F and DQ.
 #[target_feature(enable = "avx512f,avx512dq")]
-pub(super) unsafe fn elliptical_square_to_disc(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+pub(super) unsafe fn elliptical_square_to_disc(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &dyn Fn(f64, f64) -> (f64, f64)) {
     let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
     let full = n / 8 * 8;
     let one = _mm512_set1_pd(1.0);
@@ -135,7 +135,7 @@ unsafe fn clamp_unit(x: __m512d) -> __m512d {
 /// # Safety
 /// The CPU must have AVX-512F and DQ.
 #[target_feature(enable = "avx512f,avx512dq")]
-pub(super) unsafe fn elliptical_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+pub(super) unsafe fn elliptical_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &dyn Fn(f64, f64) -> (f64, f64)) {
     use crate::disc_square::elliptical::NEAR_CORNER_SUM;
     use crate::disc_square::squircle::RIM_ULPS;
     let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
@@ -299,7 +299,7 @@ unsafe fn rf_complex(args: [C8; 3], roots: [C8; 3]) -> (C8, __mmask8) {
 /// # Safety
 /// The CPU must have AVX-512F and DQ.
 #[target_feature(enable = "avx512f,avx512dq")]
-pub(super) unsafe fn conformal_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &impl Fn(f64, f64) -> (f64, f64)) {
+pub(super) unsafe fn conformal_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f64], ob: &mut [f64], scalar: &dyn Fn(f64, f64) -> (f64, f64)) {
     use crate::disc_square::squircle::RIM_ULPS;
     let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
     let full = n / 8 * 8;
