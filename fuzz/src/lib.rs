@@ -18,7 +18,7 @@
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI};
 use std::sync::OnceLock;
 
-use sds::domain::{in_disc, in_square};
+use sds::domain::{in_disc, in_square, near_disc, near_square, DISC_SLACK_F32, LAT_DEG_SLACK_F32, LAT_SLACK, LAT_SLACK_F32, SQUARE_SLACK_F32};
 use sds::layout::aspect::Aspect;
 use sds::{Domain, Layout, Mapping, Method, Projection};
 
@@ -94,9 +94,11 @@ impl Case {
 
     /// Is a sphere point in the domain? None: within `band` of an oblique hemisphere's rim.
     fn sphere_member(&self, lon: f64, lat: f64, band: f64) -> Option<bool> {
-        if !(lon.is_finite() && lat.abs() <= FRAC_PI_2) {
+        // up to 4 ulp beyond the pole is the pole (the 4-ulp rule, sds::domain)
+        if !(lon.is_finite() && lat.abs() <= LAT_SLACK) {
             return Some(false);
         }
+        let lat = lat.clamp(-FRAC_PI_2, FRAC_PI_2);
         if self.m.domain() == Domain::Sphere {
             return Some(true);
         }
@@ -111,6 +113,23 @@ impl Case {
                     Some(d > 0.0)
                 }
             }
+        }
+    }
+
+    /// Does the inverse take (x, y): the closed map or its 4-ulp slack (sds::domain)?
+    fn accepts_map(&self, x: f64, y: f64) -> bool {
+        match self.m.codomain() {
+            Domain::Disc => near_disc(x, y),
+            _ => near_square(x, y),
+        }
+    }
+
+    /// [`Self::accepts_map`] for f32 inputs (f32 ulps).
+    fn accepts_map32(&self, x: f32, y: f32) -> bool {
+        let (x, y) = (x as f64, y as f64);
+        match self.m.codomain() {
+            Domain::Disc => x * x + y * y <= DISC_SLACK_F32,
+            _ => x.abs() <= SQUARE_SLACK_F32 && y.abs() <= SQUARE_SLACK_F32,
         }
     }
 
@@ -182,7 +201,7 @@ pub fn check_forward(case: &Case, a: f64, b: f64) {
     let what = format!("{}: forward ({a:e}, {b:e}) -> ({x:e}, {y:e})", case.spec);
     assert!(x.is_nan() == y.is_nan(), "{what}: one output NaN, the other not");
     let member = match m.domain() {
-        Domain::Disc => Some(in_disc(a, b)),
+        Domain::Disc => Some(near_disc(a, b)),
         _ => case.sphere_member(a, b, 1e-13),
     };
     if x.is_nan() {
@@ -206,7 +225,7 @@ pub fn check_inverse(case: &Case, x: f64, y: f64) {
     let (a, b) = m.inverse(x, y);
     let what = format!("{}: inverse ({x:e}, {y:e}) -> ({a:e}, {b:e})", case.spec);
     assert!(a.is_nan() == b.is_nan(), "{what}: one output NaN, the other not");
-    if !case.in_map(x, y) {
+    if !case.accepts_map(x, y) {
         assert!(a.is_nan(), "{what}: a point outside the map is not NaN");
         return;
     }
@@ -266,7 +285,7 @@ pub fn check_batch_f64(case: &Case, p: &[f64], q: &[f64], degrees: bool) {
     for i in 0..n {
         let (a, b) = (o1[i], o2[i]);
         assert!(a.is_nan() == b.is_nan());
-        assert!(a.is_nan() != case.in_map(p[i], q[i]), "{}: inverse_f64 ({:e}, {:e}) -> ({a:e}, {b:e})", case.spec, p[i], q[i]);
+        assert!(a.is_nan() != case.accepts_map(p[i], q[i]), "{}: inverse_f64 ({:e}, {:e}) -> ({a:e}, {b:e})", case.spec, p[i], q[i]);
         if degrees && spherical && a.is_finite() {
             assert!(a > -180.0 && a <= 180.0 && b.abs() <= 90.0, "{}: inverse_f64 degrees ({:e}, {:e}) -> ({a:e}, {b:e})", case.spec, p[i], q[i]);
         }
@@ -289,7 +308,7 @@ pub fn check_batch_f64(case: &Case, p: &[f64], q: &[f64], degrees: bool) {
         let (mut ox, mut oy, mut oz) = (vec![0.0; k], vec![0.0; k], vec![0.0; k]);
         m.inverse_xyz_f64(x, y, &mut ox, &mut oy, &mut oz).unwrap();
         for i in 0..k {
-            if case.in_map(x[i], y[i]) {
+            if case.accepts_map(x[i], y[i]) {
                 let len = (ox[i] * ox[i] + oy[i] * oy[i] + oz[i] * oz[i]).sqrt();
                 assert!((len - 1.0).abs() < 1e-15, "{}: inverse_xyz ({:e}, {:e}) has length {len}", case.spec, x[i], y[i]);
             } else {
@@ -331,9 +350,11 @@ pub fn check_f32(case: &Case, a: f32, b: f32, degrees: bool) {
     };
     let member = |p: f32, q: f32| -> Option<bool> {
         if !spherical {
-            return Some(in_disc(p as f64, q as f64));
+            return Some((p as f64) * (p as f64) + (q as f64) * (q as f64) <= DISC_SLACK_F32);
         }
-        if !(p.is_finite() && q.abs() <= lat_max) {
+        // the 4-ulp rule in f32 ulps (sds::domain)
+        let top = if degrees { LAT_DEG_SLACK_F32 } else { LAT_SLACK_F32 };
+        if !(p.is_finite() && (q as f64).abs() <= top) {
             return Some(false);
         }
         let (lon, lat) = to_rad(p, q);
@@ -364,7 +385,7 @@ pub fn check_f32(case: &Case, a: f32, b: f32, degrees: bool) {
     let (p, q) = run(false, a, b, degrees);
     let what = format!("{} f32{}: inverse ({a:e}, {b:e}) -> ({p:e}, {q:e})", case.spec, if degrees { " degrees" } else { "" });
     assert!(p.is_nan() == q.is_nan(), "{what}: one output NaN");
-    assert!(p.is_nan() != case.in_map(a as f64, b as f64), "{what}: NaN iff outside the map");
+    assert!(p.is_nan() != case.accepts_map32(a, b), "{what}: NaN iff outside the map");
     if p.is_finite() {
         if spherical {
             assert!(p > -lon_end && p <= lon_end && q.abs() <= lat_max, "{what}: not in normal form");

@@ -66,8 +66,14 @@ impl std::error::Error for LengthMismatch {}
 /// A sphere point from the caller's units to radians; NaN when out of range.
 #[inline(always)]
 fn sphere_in(lon: f64, lat: f64, degrees: bool) -> (f64, f64) {
+    sphere_in_with(lon, lat, degrees, crate::domain::LAT_DEG_SLACK)
+}
+
+/// [`sphere_in`] with the 4-ulp slack beyond 90 degrees given (crate::domain: f64 or f32 ulps).
+#[inline(always)]
+fn sphere_in_with(lon: f64, lat: f64, degrees: bool, deg_slack: f64) -> (f64, f64) {
     if degrees {
-        if !(lat.abs() <= 90.0) || !lon.is_finite() {
+        if !(lat.abs() <= deg_slack) || !lon.is_finite() {
             return (f64::NAN, f64::NAN);
         }
         ((lon % 360.0).to_radians(), lat.to_radians().clamp(-FRAC_PI_2, FRAC_PI_2))
@@ -583,18 +589,23 @@ impl Mapping {
     /// Forward on f32 slices (computed in f64, rounded once).
     pub fn forward_f32(&self, a: &[f32], b: &[f32], oa: &mut [f32], ob: &mut [f32], degrees: bool) -> Result<(), LengthMismatch> {
         if let Layout::DiscSquare(m) = self.layout {
+            // f32 points within the f32 4-ulp slack of the disc onto its rim (crate::domain)
+            let widen = crate::domain::widen_disc_f32;
             let exact = |u: f32, v: f32| {
-                let (x, y) = disc_forward(m, u as f64, v as f64);
+                let (u, v) = widen(u, v);
+                let (x, y) = disc_forward(m, u, v);
                 (x as f32, y as f32)
             };
             return with_disc_fast!(forward m, fast => {
                 let fast = |u: f32, v: f32| {
-                    let (x, y, flag) = fast(u as f64, v as f64);
+                    let (u, v) = widen(u, v);
+                    let (x, y, flag) = fast(u, v);
                     (x as f32, y as f32, flag)
                 };
                 run2_two_pass(a, b, oa, ob, fast, exact)
             }; else per_method!(m, K => run2(a, b, oa, ob, |u, v| {
-                let (x, y) = disc_forward(K, u as f64, v as f64);
+                let (u, v) = widen(u, v);
+                let (x, y) = disc_forward(K, u, v);
                 (x as f32, y as f32)
             })));
         }
@@ -621,20 +632,25 @@ impl Mapping {
     /// Inverse on f32 slices (computed in f64, rounded once).
     pub fn inverse_f32(&self, a: &[f32], b: &[f32], oa: &mut [f32], ob: &mut [f32], degrees: bool) -> Result<(), LengthMismatch> {
         if let Layout::DiscSquare(m) = self.layout {
+            // f32 points within the f32 4-ulp slack of the square onto its border (crate::domain)
+            let widen = crate::domain::widen_square_f32;
             let exact = |x: f32, y: f32| {
-                let (u, v) = disc_inverse(m, x as f64, y as f64);
+                let (x, y) = widen(x, y);
+                let (u, v) = disc_inverse(m, x, y);
                 disc_f32(u, v)
             };
             return with_disc_fast!(inverse m, fast => {
                 // The f32 rounding can leave the disc too: flagged, and stepped back by disc_f32.
                 let fast = |x: f32, y: f32| {
-                    let (u, v, flag) = fast(x as f64, y as f64);
+                    let (x, y) = widen(x, y);
+                    let (u, v, flag) = fast(x, y);
                     let (a, b) = (u as f32, v as f32);
                     (a, b, flag | (a as f64 * a as f64 + b as f64 * b as f64 > 1.0))
                 };
                 run2_two_pass(a, b, oa, ob, fast, exact)
             }; else per_method!(m, K => run2(a, b, oa, ob, |x, y| {
-                let (u, v) = disc_inverse(K, x as f64, y as f64);
+                let (x, y) = widen(x, y);
+                let (u, v) = disc_inverse(K, x, y);
                 disc_f32(u, v)
             })));
         }
@@ -643,7 +659,10 @@ impl Mapping {
         if spherical {
             // The f64 kernels (the specialised ones where there are) on the widened points,
             // rounded once.
-            return via_f64(a, b, oa, ob, |x, y| (x as f64, y as f64), |a, b, oa, ob| {
+            // map points within the f32 4-ulp slack onto the square's border or the disc's rim
+            let square = self.codomain() == Domain::Square;
+            let widen = |x: f32, y: f32| if square { crate::domain::widen_square_f32(x, y) } else { crate::domain::widen_disc_f32(x, y) };
+            return via_f64(a, b, oa, ob, widen, |a, b, oa, ob| {
                 let _ = self.inverse_f64(a, b, oa, ob, degrees);
             }, |p, q| (lon_f32(p, degrees), q as f32));
         }
@@ -737,9 +756,7 @@ fn disc_forward(m: Method, u: f64, v: f64) -> (f64, f64) {
 #[inline(always)]
 fn disc_inverse(m: Method, x: f64, y: f64) -> (f64, f64) {
     if let Method::Shirley = m {
-        if !crate::domain::in_square(x, y) {
-            return (f64::NAN, f64::NAN);
-        }
+        let Some((x, y)) = crate::domain::snap_square(x, y) else { return (f64::NAN, f64::NAN) };
         // clamped as disc_square_inverse does: sin^2 + cos^2 can round above 1
         let (u, v) = special::shirley_square_to_disc(x, y);
         return crate::domain::clamp_disc(u, v);
@@ -770,9 +787,10 @@ fn lon_f32(lon: f64, degrees: bool) -> f32 {
 
 #[inline(always)]
 fn sphere_in_f32(lon: f32, lat: f32, degrees: bool) -> (f64, f64) {
+    // the 4-ulp slack beyond the pole in f32 ulps (crate::domain)
     if degrees {
-        sphere_in(lon as f64, lat as f64, true)
-    } else if lat.abs() <= core::f32::consts::FRAC_PI_2 {
+        sphere_in_with(lon as f64, lat as f64, true, crate::domain::LAT_DEG_SLACK_F32)
+    } else if (lat as f64).abs() <= crate::domain::LAT_SLACK_F32 {
         (lon as f64, (lat as f64).clamp(-FRAC_PI_2, FRAC_PI_2))
     } else {
         (f64::NAN, f64::NAN)

@@ -2,7 +2,8 @@
 //!
 //! Sphere points are (lon, lat) in radians; disc points (u, v); square points (x, y). Points out
 //! of the domain (outside the closed disc or square, |lat| > pi/2, the other hemisphere, NaN or
-//! inf) give NaN; any finite longitude is accepted. Outputs never leave the closed target
+//! inf) give NaN, except that a point at most 4 ulp outside the closed disc, square or latitude
+//! range is taken as the boundary point (crate::domain); any finite longitude is accepted. Outputs never leave the closed target
 //! domain, returned longitudes are in (-pi, pi] and 0 at a pole.
 //!
 //! Everything is generic over [`Real`], so `Mapping::forward::<Dual2>` returns the exact Jacobian
@@ -11,8 +12,9 @@
 use core::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use crate::disc_square::Method;
-use crate::domain::{clamp_disc, clamp_square, in_disc, in_square};
+use crate::domain::{clamp_disc, clamp_square, snap_disc, snap_lat, snap_square};
 use crate::layout::aspect::{clamp_lat, wrap_lon, Aspect};
+use crate::layout::corner::{self, Meridians};
 use crate::layout::quincuncial::{diamond_to_square, fold, in_diamond, square_to_diamond};
 use crate::real::Real;
 use crate::sphere_disc::{colatitude_of, disc_to_polar, latitude_of, polar_to_disc, Projection};
@@ -102,19 +104,27 @@ impl Mapping {
                     return nan;
                 }
                 let (u, v) = hemisphere_to_disc(p, lon, lat);
-                then_square(u, v, m)
+                match m {
+                    Some(m) => corner::disc_to_square(m, u, v, lon, Meridians::Disc, || corner::hemisphere_gap(p, lat)),
+                    None => (u, v),
+                }
             }
             Layout::Sphere(p, m) => {
                 let r = p.sphere_radius(colatitude_of(lat));
                 let (u, v) = polar_to_disc(r, lon);
                 let (u, v) = clamp_disc(u, v);
-                then_square(u, v, m)
+                match m {
+                    Some(m) => corner::disc_to_square(m, u, v, lon, Meridians::Disc, || corner::sphere_gap(p, lat)),
+                    None => (u, v),
+                }
             }
             Layout::Quincuncial(p, m) => {
                 let north = lat.value() >= 0.0;
                 let lat = if north { lat } else { -lat };
                 let (u, v) = hemisphere_to_disc(p, lon + T::cst(FRAC_PI_4), lat);
-                let (sx, sy) = m.disc_to_square(u, v);
+                // next to a corner, the distance to it from lon itself, not from lon + pi/4
+                let gap = || corner::hemisphere_gap(p, lat);
+                let (sx, sy) = corner::disc_to_square(m, u, v, lon, Meridians::Quincuncial, gap);
                 let (x, y) = square_to_diamond(sx, sy);
                 let (x, y) = if north { (x, y) } else { fold(x, y) };
                 clamp_square(x, y)
@@ -130,13 +140,15 @@ impl Mapping {
         let (lon, lat) = match self.layout {
             Layout::DiscSquare(m) => return disc_square_inverse(m, a, b),
             Layout::Hemisphere(p, m) => {
-                let Some((u, v)) = from_map(a, b, m) else { return nan };
+                let Some((a, b)) = snap_map(a, b, m) else { return nan };
+                let (u, v) = from_map(a, b, m);
                 let (r, lon) = disc_to_polar(u, v);
                 let r = rim_exact(r, a, b, m);
                 (lon, latitude_of(p.hemisphere_colatitude(r)))
             }
             Layout::Sphere(p, m) => {
-                let Some((u, v)) = from_map(a, b, m) else { return nan };
+                let Some((a, b)) = snap_map(a, b, m) else { return nan };
+                let (u, v) = from_map(a, b, m);
                 let (r, lon) = disc_to_polar(u, v);
                 let theta = if m.is_some() && on_square_border(a, b) {
                     // the square's border is the opposite pole, exactly (see rim_exact)
@@ -149,9 +161,7 @@ impl Mapping {
                 (lon, latitude_of(clamp_colatitude(theta)))
             }
             Layout::Quincuncial(p, m) => {
-                if !in_square(a.value(), b.value()) {
-                    return nan;
-                }
+                let Some((a, b)) = snap_square(a, b) else { return nan };
                 let north = in_diamond(a.value(), b.value());
                 let (x, y) = if north { (a, b) } else { fold(a, b) };
                 let (sx, sy) = diamond_to_square(x, y);
@@ -168,9 +178,10 @@ impl Mapping {
     /// map centre, its longitude reduced; None outside the domain (|lat| > pi/2, NaN, inf).
     #[inline(always)]
     pub(crate) fn forward_centre<T: Real>(&self, a: T, b: T, rim_band: f64) -> Option<(T, T)> {
-        if !(a.value().is_finite() && b.value().abs() <= FRAC_PI_2) {
+        if !a.value().is_finite() {
             return None;
         }
+        let b = snap_lat(b)?;
         Some(self.to_centre(reduce_lon(a), b, rim_band))
     }
 
@@ -210,26 +221,26 @@ impl Mapping {
     }
 }
 
-/// `disc/METHOD` forward: NaN outside the closed disc.
+/// `disc/METHOD` forward: NaN outside the closed disc (by the 4-ulp rule, crate::domain).
 #[inline(always)]
 pub(crate) fn disc_square_forward<T: Real>(m: Method, u: T, v: T) -> (T, T) {
-    if in_disc(u.value(), v.value()) {
-        m.disc_to_square(u, v)
-    } else {
-        (T::nan(), T::nan())
+    match snap_disc(u, v) {
+        Some((u, v)) => m.disc_to_square(u, v),
+        None => (T::nan(), T::nan()),
     }
 }
 
-/// `disc/METHOD` inverse: NaN outside the closed square.
+/// `disc/METHOD` inverse: NaN outside the closed square (by the 4-ulp rule, crate::domain).
 #[inline(always)]
 pub(crate) fn disc_square_inverse<T: Real>(m: Method, x: T, y: T) -> (T, T) {
-    if in_square(x.value(), y.value()) {
-        // sin^2 + cos^2 can round above 1: (-0.9839679358717435, -1) went to a point an ulp
-        // outside the disc under Shirley-Chiu, which the forward then refused (NaN).
-        let (u, v) = m.square_to_disc(x, y);
-        clamp_disc(u, v)
-    } else {
-        (T::nan(), T::nan())
+    match snap_square(x, y) {
+        Some((x, y)) => {
+            // sin^2 + cos^2 can round above 1: (-0.9839679358717435, -1) went to a point an ulp
+            // outside the disc under Shirley-Chiu, which the forward then refused (NaN).
+            let (u, v) = m.square_to_disc(x, y);
+            clamp_disc(u, v)
+        }
+        None => (T::nan(), T::nan()),
     }
 }
 
@@ -298,21 +309,21 @@ fn disc_to_hemisphere<T: Real>(p: Projection, u: T, v: T) -> (T, T) {
     (lon, lat)
 }
 
-/// The optional disc -> square step of the hemisphere and pole-at-border layouts.
+/// A map point by the 4-ulp rule (crate::domain): in the closed square if there is a method,
+/// else in the closed disc; None outside.
 #[inline(always)]
-fn then_square<T: Real>(u: T, v: T, m: Option<Method>) -> (T, T) {
+fn snap_map<T: Real>(a: T, b: T, m: Option<Method>) -> Option<(T, T)> {
     match m {
-        Some(m) => m.disc_to_square(u, v),
-        None => (u, v),
+        Some(_) => snap_square(a, b),
+        None => snap_disc(a, b),
     }
 }
 
-/// A map point back on the disc (through the square if there is one); None outside the domain.
+/// A map point of the closed domain back on the disc (through the square if there is one).
 #[inline(always)]
-fn from_map<T: Real>(a: T, b: T, m: Option<Method>) -> Option<(T, T)> {
+fn from_map<T: Real>(a: T, b: T, m: Option<Method>) -> (T, T) {
     match m {
-        Some(m) if in_square(a.value(), b.value()) => Some(m.square_to_disc(a, b)),
-        None if in_disc(a.value(), b.value()) => Some((a, b)),
-        _ => None,
+        Some(m) => m.square_to_disc(a, b),
+        None => (a, b),
     }
 }

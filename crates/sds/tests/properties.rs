@@ -29,7 +29,7 @@ use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4, PI};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
-use sds::domain::{clamp_disc, in_disc, in_square};
+use sds::domain::{clamp_disc, in_disc, in_square, near_disc, near_square, DISC_SLACK_F32, LAT_SLACK, LAT_SLACK_F32, SQUARE_SLACK_F32};
 use sds::layout::aspect::Aspect;
 use sds::{Domain, Layout, Mapping, Method};
 
@@ -105,9 +105,11 @@ impl Case {
 
     /// [`Self::sphere_member`] with the width of the ambiguous band around an oblique rim.
     fn sphere_member_within(&self, lon: f64, lat: f64, band: f64) -> Option<bool> {
-        if !(lon.is_finite() && lat.abs() <= FRAC_PI_2) {
+        // |lat| up to 4 ulp beyond pi/2 is the pole (the 4-ulp rule, sds::domain)
+        if !(lon.is_finite() && lat.abs() <= LAT_SLACK) {
             return Some(false);
         }
+        let lat = lat.clamp(-FRAC_PI_2, FRAC_PI_2);
         if self.m.domain() == Domain::Sphere {
             return Some(true);
         }
@@ -128,8 +130,16 @@ impl Case {
     /// Is (a, b) in the closed forward domain? (f64 predicates.)
     fn in_domain(&self, a: f64, b: f64) -> Option<bool> {
         match self.m.domain() {
-            Domain::Disc => Some(in_disc(a, b)),
+            Domain::Disc => Some(near_disc(a, b)),
             _ => self.sphere_member(a, b),
+        }
+    }
+
+    /// Does the inverse take (x, y) (the closed map, or within its 4-ulp slack, sds::domain)?
+    fn accepts_map(&self, x: f64, y: f64) -> bool {
+        match self.m.codomain() {
+            Domain::Disc => near_disc(x, y),
+            _ => near_square(x, y),
         }
     }
 
@@ -492,7 +502,7 @@ fn check_from_map(case: &Case, x: f64, y: f64) -> Result<(), String> {
     if a.is_nan() != b.is_nan() {
         return Err(chain(": one output NaN, the other not".into()));
     }
-    if !case.in_map(x, y) {
+    if !case.accepts_map(x, y) {
         return if a.is_nan() { Ok(()) } else { Err(chain(": outside the map but not NaN".into())) };
     }
     case.valid_domain_output(a, b).map_err(|e| chain(format!(": {e}")))?;
@@ -524,14 +534,15 @@ fn check_f32(case: &Case, a: f32, b: f32, from_map: bool) -> Result<(), String> 
         (o1[0], o2[0])
     };
     let sphere_in = |p: f32, q: f32| -> Option<bool> {
-        if !(p.is_finite() && q.abs() <= std::f32::consts::FRAC_PI_2) {
+        if !(p.is_finite() && (q as f64).abs() <= LAT_SLACK_F32) {
             return Some(false);
         }
         // f32 points within their rounding of an oblique rim may go either way
         case.sphere_member_within(p as f64, (q as f64).clamp(-FRAC_PI_2, FRAC_PI_2), 2e-6)
     };
+    // inputs: the closed domains and their 4-ulp slack in f32 ulps (sds::domain)
     let domain_in = |p: f32, q: f32| match m.domain() {
-        Domain::Disc => Some(in_disc(p as f64, q as f64)),
+        Domain::Disc => Some((p as f64) * (p as f64) + (q as f64) * (q as f64) <= DISC_SLACK_F32),
         _ => sphere_in(p, q),
     };
     let valid_domain_out = |p: f32, q: f32| -> Result<(), String> {
@@ -589,7 +600,7 @@ fn check_f32(case: &Case, a: f32, b: f32, from_map: bool) -> Result<(), String> 
         if p.is_nan() != q.is_nan() {
             return Err(chain(": one output NaN".into()));
         }
-        if !map_in(x, y) {
+        if !in_map32(case, x, y) {
             return if p.is_nan() { Ok(()) } else { Err(chain(": outside but not NaN".into())) };
         }
         valid_domain_out(p, q).map_err(|e| chain(format!(": {e}")))?;
@@ -692,7 +703,8 @@ fn prop_f32_kernels_both_directions() {
     });
 }
 
-/// Just outside the closed domain: NaN in both outputs (1 + ulp on the rim, the other side).
+/// Just outside the closed domain and its 4-ulp slack: NaN in both outputs (5 ulp out on the
+/// rim, the other side).
 #[test]
 fn prop_just_outside_is_nan() {
     property("outside", |case, s, a, b, c| {
@@ -711,7 +723,7 @@ fn prop_just_outside_is_nan() {
             _ => {
                 // |lat| beyond pi/2, or into the other hemisphere
                 if b < 0.5 || case.m.domain() == Domain::Sphere {
-                    (p, next_out(FRAC_PI_2, steps).copysign(if q == 0.0 { 1.0 } else { q }))
+                    (p, next_out(FRAC_PI_2, steps + 4).copysign(if q == 0.0 { 1.0 } else { q }))
                 } else {
                     match case.m.aspect {
                         Aspect::North => (p, -q.abs().max(1e-300)),
@@ -746,7 +758,8 @@ fn push_out(d: Domain, x: f64, y: f64, steps: u64) -> (f64, f64) {
                 (x / x.hypot(y), y / x.hypot(y))
             };
             let mut k = 0;
-            while in_disc(x, y) {
+            // past the 4-ulp slack (sds::domain), which is still the rim
+            while near_disc(x, y) {
                 x = next_out(x, steps);
                 y = next_out(y, steps);
                 k += 1;
@@ -755,10 +768,11 @@ fn push_out(d: Domain, x: f64, y: f64, steps: u64) -> (f64, f64) {
             (x, y)
         }
         _ => {
+            // past the 4-ulp slack (sds::domain), which is still the border
             if x.abs() >= y.abs() {
-                (next_out(if x == 0.0 { 1.0 } else { x.signum() }, steps), y)
+                (next_out(if x == 0.0 { 1.0 } else { x.signum() }, steps + 4), y)
             } else {
-                (x, next_out(y.signum(), steps))
+                (x, next_out(y.signum(), steps + 4))
             }
         }
     }
@@ -1037,8 +1051,13 @@ fn edge_degrees_outputs() {
     }
 }
 
+/// Does the f32 inverse take (x, y): the closed map or its 4-ulp slack in f32 ulps?
 fn in_map32(case: &Case, x: f32, y: f32) -> bool {
-    case.in_map(x as f64, y as f64)
+    let (x, y) = (x as f64, y as f64);
+    match case.m.codomain() {
+        Domain::Disc => x * x + y * y <= DISC_SLACK_F32,
+        _ => x.abs() <= SQUARE_SLACK_F32 && y.abs() <= SQUARE_SLACK_F32,
+    }
 }
 
 /// Unit vectors: any non-zero finite vector is a point of the sphere, however large or small.

@@ -77,15 +77,18 @@ pub(super) unsafe fn elliptical_square_to_disc(a: &[f64], b: &[f64], oa: &mut [f
         let y = _mm512_loadu_pd(b.as_ptr().add(i));
         let u = _mm512_mul_pd(x, sqrt_rounded(_mm512_fnmadd_pd(_mm512_mul_pd(y, y), half, one)));
         let v = _mm512_mul_pd(y, sqrt_rounded(_mm512_fnmadd_pd(_mm512_mul_pd(x, x), half, one)));
-        // inside the closed square: |x| <= 1 and |y| <= 1 (false for NaN)
+        // inside the closed square: |x| <= 1 and |y| <= 1 (false for NaN); within the 4-ulp
+        // slack of it (crate::domain): to `scalar`, which puts the point on the border
         let inside = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_abs_pd(x), one) & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_abs_pd(y), one);
-        let u = _mm512_mask_blend_pd(inside, nan, u);
-        let v = _mm512_mask_blend_pd(inside, nan, v);
+        let slack = _mm512_set1_pd(crate::domain::SQUARE_SLACK);
+        let near = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_abs_pd(x), slack) & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_abs_pd(y), slack);
+        let u = _mm512_mask_blend_pd(near, nan, u);
+        let v = _mm512_mask_blend_pd(near, nan, v);
         _mm512_storeu_pd(oa.as_mut_ptr().add(i), u);
         _mm512_storeu_pd(ob.as_mut_ptr().add(i), v);
         // u^2 + v^2 <= 1 as the baseline computes it; the rare point outside goes to `scalar`
         let n2 = _mm512_add_pd(_mm512_mul_pd(u, u), _mm512_mul_pd(v, v));
-        let out = inside & !_mm512_cmp_pd_mask::<_CMP_LE_OQ>(n2, one);
+        let out = near & (!inside | !_mm512_cmp_pd_mask::<_CMP_LE_OQ>(n2, one));
         redo_lanes(out, i, a, b, oa, ob, scalar);
         i += 8;
     }
@@ -116,6 +119,22 @@ unsafe fn elliptical_denominator(a: __m512d, b: __m512d) -> __m512d {
     let positive = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(m, zero);
     let root_m = _mm512_mask_blend_pd(positive, zero, sqrt_rounded(m));
     _mm512_add_pd(sqrt_rounded(p), root_m)
+}
+
+/// (inside the closed disc, within its 4-ulp slack) of u^2 + v^2 as computed (crate::domain).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn disc_masks(n2: __m512d) -> (__mmask8, __mmask8) {
+    (_mm512_cmp_pd_mask::<_CMP_LE_OQ>(n2, _mm512_set1_pd(1.0)), _mm512_cmp_pd_mask::<_CMP_LE_OQ>(n2, _mm512_set1_pd(crate::domain::DISC_SLACK)))
+}
+
+/// `crate::layout::corner::near_corner`: 1 - 2(|u| |v|) < NEAR, the same operations.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn near_corner(u: __m512d, v: __m512d) -> __mmask8 {
+    let p = _mm512_mul_pd(_mm512_abs_pd(u), _mm512_abs_pd(v));
+    let c = _mm512_sub_pd(_mm512_set1_pd(1.0), _mm512_mul_pd(_mm512_set1_pd(2.0), p));
+    _mm512_cmp_pd_mask::<_CMP_LT_OQ>(c, _mm512_set1_pd(crate::layout::corner::NEAR))
 }
 
 /// `x` clamped to [-1, 1], NaN kept (`clamp_square`).
@@ -153,15 +172,15 @@ pub(super) unsafe fn elliptical_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f
         let x = clamp_unit(_mm512_mul_pd(u, _mm512_mul_pd(dy, r)));
         let y = clamp_unit(_mm512_mul_pd(v, _mm512_mul_pd(dx, r)));
         let (uu, vv) = (_mm512_mul_pd(u, u), _mm512_mul_pd(v, v));
-        let inside = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_add_pd(uu, vv), one);
-        _mm512_storeu_pd(oa.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, x));
-        _mm512_storeu_pd(ob.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, y));
+        let (inside, near) = disc_masks(_mm512_add_pd(uu, vv));
+        _mm512_storeu_pd(oa.as_mut_ptr().add(i), _mm512_mask_blend_pd(near, nan, x));
+        _mm512_storeu_pd(ob.as_mut_ptr().add(i), _mm512_mask_blend_pd(near, nan, y));
         // the rim next to a corner, as the baseline flags it
         let w = _mm512_abs_pd(_mm512_sub_pd(_mm512_sub_pd(one, uu), vv));
         let rim = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(w, _mm512_set1_pd(2.0 * RIM_ULPS));
         let sum = _mm512_add_pd(_mm512_abs_pd(u), _mm512_abs_pd(v));
         let corner = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(sum, _mm512_set1_pd(NEAR_CORNER_SUM));
-        let redo = inside & rim & corner;
+        let redo = near & (!inside | (rim & corner) | near_corner(u, v));
         redo_lanes(redo, i, a, b, oa, ob, scalar);
         i += 8;
     }
@@ -333,13 +352,13 @@ pub(super) unsafe fn conformal_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f6
         let x = _mm512_xor_pd(x, _mm512_and_pd(sign, u));
         let y = _mm512_xor_pd(y, _mm512_and_pd(sign, v));
         let (aa, bb) = (_mm512_mul_pd(pa, pa), _mm512_mul_pd(pb, pb));
-        let inside = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(_mm512_add_pd(aa, bb), one);
-        _mm512_storeu_pd(oa.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, clamp_unit(x)));
-        _mm512_storeu_pd(ob.as_mut_ptr().add(i), _mm512_mask_blend_pd(inside, nan, clamp_unit(y)));
+        let (inside, near) = disc_masks(_mm512_add_pd(aa, bb));
+        _mm512_storeu_pd(oa.as_mut_ptr().add(i), _mm512_mask_blend_pd(near, nan, clamp_unit(x)));
+        _mm512_storeu_pd(ob.as_mut_ptr().add(i), _mm512_mask_blend_pd(near, nan, clamp_unit(y)));
         let corner = _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(c, zero) & _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(d, zero);
         let w = _mm512_abs_pd(_mm512_sub_pd(_mm512_sub_pd(one, aa), bb));
         let rim = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(w, _mm512_set1_pd(2.0 * RIM_ULPS));
-        let redo = inside & (corner | rim | o1 | o2 | o3);
+        let redo = near & (!inside | corner | rim | o1 | o2 | o3 | near_corner(u, v));
         redo_lanes(redo, i, a, b, oa, ob, scalar);
         i += 8;
     }

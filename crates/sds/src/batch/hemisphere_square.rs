@@ -103,7 +103,9 @@ fn inverse_point<const DEG: bool>(
     colat: &impl Fn(f64) -> f64,
     to_disc: &impl Fn(f64, f64) -> (f64, f64, bool),
 ) -> (f64, f64, bool) {
-    let ok = a.abs() <= 1.0 && b.abs() <= 1.0; // in_square
+    // within the 4-ulp slack outside the square (crate::domain): the generic code's border point
+    let ok = crate::domain::near_square(a, b);
+    let band = !crate::domain::in_square(a, b);
     let (u, v, flagged) = to_disc(a, b);
     // disc_to_polar (the centre, where the longitude is 0, is among the tiny points redone)
     let (_, r, lon, tiny) = polar(u, v);
@@ -113,7 +115,7 @@ fn inverse_point<const DEG: bool>(
     let lat = latitude(colat(r));
     let lon = pick(mask(lat == FRAC_PI_2), 0.0, lon);
     let (lon, lat) = if DEG { super::sphere::degrees_out(lon, lat) } else { (lon, lat) };
-    let redo = ok & (flagged | tiny);
+    let redo = ok & (flagged | tiny | band);
     let ok = mask(ok);
     (pick(ok, lon, f64::NAN), pick(ok, lat, f64::NAN), redo)
 }

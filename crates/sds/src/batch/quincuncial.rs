@@ -213,6 +213,8 @@ unsafe fn disc_points_avx512<const DEG: bool>(
 ) {
     for i in 0..a.len().min(b.len()).min(u.len()).min(v.len()).min(north.len()).min(ok.len()).min(redo.len()) {
         (u[i], v[i], north[i], ok[i], redo[i]) = to_disc_point::<DEG>(a[i], b[i], radius);
+        // next to a corner the generic code maps the distance to it (crate::layout::corner)
+        redo[i] |= ok[i] & crate::layout::corner::near_corner(u[i], v[i]);
     }
 }
 
@@ -236,7 +238,9 @@ fn inverse_point<const DEG: bool>(
     colat: &impl Fn(f64) -> f64,
     to_disc: &impl Fn(f64, f64) -> (f64, f64, bool),
 ) -> (f64, f64, bool) {
-    let ok = in_square(a, b);
+    // within the 4-ulp slack outside the square (crate::domain): the generic code's border point
+    let ok = crate::domain::near_square(a, b);
+    let band = !in_square(a, b);
     let north = a.abs() + b.abs() <= 1.0; // in_diamond
     let (fx, fy) = fold(a, b);
     let n = mask(north);
@@ -256,7 +260,7 @@ fn inverse_point<const DEG: bool>(
     let odd = (w <= -PI) | (w > PI);
     let lon = pick(mask(lat.abs() == FRAC_PI_2), 0.0, w);
     let (lon, lat) = if DEG { super::sphere::degrees_out(lon, lat) } else { (lon, lat) };
-    let redo = ok & (flagged | tiny | odd);
+    let redo = ok & (flagged | tiny | odd | band);
     let ok = mask(ok);
     (pick(ok, lon, f64::NAN), pick(ok, lat, f64::NAN), redo)
 }

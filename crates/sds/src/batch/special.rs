@@ -10,6 +10,8 @@ use core::f64::consts::PI;
 use super::fastmath::{atan_ratio, mask, pick, sin_cos_pio4};
 use crate::disc_square::elliptical::{self, NEAR_CORNER_SUM};
 use crate::disc_square::squircle::{NEAR_CORNER, RIM_ULPS};
+use crate::domain::{near_disc, near_square};
+use crate::layout::corner::near_corner;
 
 /// Shirley-Chiu disc -> square ([`crate::disc_square::shirley::disc_to_square`]) for a point of
 /// the closed disc. Both pieces written as one: with (p, q) = (v, |u|) on the piece |u| >= |v|
@@ -35,8 +37,9 @@ pub fn shirley_disc_to_square(u: f64, v: f64) -> (f64, f64) {
 #[inline(always)]
 pub fn shirley_disc_to_square_or_nan(u: f64, v: f64) -> (f64, f64) {
     let (x, y) = shirley_disc_to_square(u, v);
-    let out = mask(!crate::domain::in_disc(u, v));
-    (pick(out, f64::NAN, x), pick(out, f64::NAN, y))
+    // within the 4-ulp slack of the disc (crate::domain) the point's image, put on the border
+    let out = mask(!near_disc(u, v));
+    (pick(out, f64::NAN, clamp_unit(x)), pick(out, f64::NAN, clamp_unit(y)))
 }
 
 /// Shirley-Chiu square -> disc ([`crate::disc_square::shirley::square_to_disc`]) for a point of
@@ -62,7 +65,7 @@ pub fn shirley_square_to_disc(x: f64, y: f64) -> (f64, f64) {
 #[inline(always)]
 pub fn shirley_square_to_disc_or_nan(x: f64, y: f64) -> (f64, f64) {
     let (u, v) = shirley_square_to_disc(x, y);
-    let out = mask(!(x.abs() <= 1.0 && y.abs() <= 1.0));
+    let out = mask(!near_square(x, y));
     (pick(out, f64::NAN, u), pick(out, f64::NAN, v))
 }
 
@@ -74,11 +77,12 @@ pub fn shirley_disc_to_square_flagged(u: f64, v: f64) -> (f64, f64, bool) {
 }
 
 /// [`shirley_square_to_disc_or_nan`] as a main pass of `run2_two_pass`: flagged, the rare point
-/// that the rounding of sin^2 + cos^2 left outside the disc (the generic code clamps it).
+/// that the rounding of sin^2 + cos^2 left outside the disc (the generic code clamps it), and a
+/// point within the 4-ulp slack outside the square (the generic code puts it on the border).
 #[inline(always)]
 pub fn shirley_square_to_disc_flagged(x: f64, y: f64) -> (f64, f64, bool) {
     let (u, v) = shirley_square_to_disc_or_nan(x, y);
-    (u, v, !crate::domain::in_disc(u, v) & crate::domain::in_square(x, y))
+    (u, v, near_square(x, y) & (!crate::domain::in_disc(u, v) | !crate::domain::in_square(x, y)))
 }
 
 // --- squircle and elliptical: the main pass and its flag ------------------------------------------
@@ -98,6 +102,12 @@ fn clamp_unit(x: f64) -> f64 {
     } else {
         x
     }
+}
+
+/// (in the closed square, within its 4-ulp slack: crate::domain) of a square input.
+#[inline(always)]
+fn square_masks(x: f64, y: f64) -> (bool, bool) {
+    (crate::domain::in_square(x, y), near_square(x, y))
 }
 
 /// NaN in both coordinates where `keep` is false, by selects.
@@ -127,8 +137,9 @@ pub fn squircle_disc_to_square(u: f64, v: f64) -> (f64, f64, bool) {
     let g = ((a + a) / (a + (a * n).sqrt())).sqrt();
     let g = if a >= TINY_NORM2 { g } else { 1.0 };
     let inside = a <= 1.0; // crate::domain::in_disc
-    let (x, y) = nan_unless(inside, clamp_unit(u * g), clamp_unit(v * g));
-    (x, y, inside & !(n >= NEAR_CORNER * a))
+    let near = a <= crate::domain::DISC_SLACK; // crate::domain::near_disc
+    let (x, y) = nan_unless(near, clamp_unit(u * g), clamp_unit(v * g));
+    (x, y, near & (!inside | !(n >= NEAR_CORNER * a) | near_corner(u, v)))
 }
 
 /// `disc/squircle` square -> disc for any point, branch-free: the value of
@@ -144,9 +155,9 @@ pub fn squircle_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
     let f = (1.0 - xx * yy / a).sqrt();
     let f = if a >= TINY_NORM2 { f } else { 1.0 };
     let (u, v) = (x * f, y * f);
-    let inside = x.abs() <= 1.0 && y.abs() <= 1.0; // crate::domain::in_square
-    let (u, v) = nan_unless(inside, u, v);
-    (u, v, inside & !(u * u + v * v <= 1.0))
+    let (inside, near) = square_masks(x, y);
+    let (u, v) = nan_unless(near, u, v);
+    (u, v, near & (!inside | !(u * u + v * v <= 1.0)))
 }
 
 /// `disc/elliptical` disc -> square for any point, branch-free: the generic code's formula
@@ -164,9 +175,10 @@ pub fn elliptical_disc_to_square(u: f64, v: f64) -> (f64, f64, bool) {
     let (x, y) = (u * (dy * r), v * (dx * r));
     let (uu, vv) = (u * u, v * v);
     let inside = uu + vv <= 1.0;
-    let (x, y) = nan_unless(inside, clamp_unit(x), clamp_unit(y));
+    let near = uu + vv <= crate::domain::DISC_SLACK;
+    let (x, y) = nan_unless(near, clamp_unit(x), clamp_unit(y));
     let rim = ((1.0 - uu) - vv).abs() <= 2.0 * RIM_ULPS;
-    (x, y, inside & rim & (u.abs() + v.abs() >= NEAR_CORNER_SUM))
+    (x, y, near & (!inside | (rim & (u.abs() + v.abs() >= NEAR_CORNER_SUM)) | near_corner(u, v)))
 }
 
 /// `disc/elliptical` square -> disc for any point, branch-free: the generic formula, NaN outside
@@ -174,9 +186,9 @@ pub fn elliptical_disc_to_square(u: f64, v: f64) -> (f64, f64, bool) {
 #[inline(always)]
 pub fn elliptical_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
     let (u, v) = elliptical::square_to_disc(x, y);
-    let inside = x.abs() <= 1.0 && y.abs() <= 1.0;
-    let (u, v) = nan_unless(inside, u, v);
-    (u, v, inside & !(u * u + v * v <= 1.0))
+    let (inside, near) = square_masks(x, y);
+    let (u, v) = nan_unless(near, u, v);
+    (u, v, near & (!inside | !(u * u + v * v <= 1.0)))
 }
 
 /// `disc/conformal` square -> disc for any point, branch-free: the generic
@@ -193,10 +205,10 @@ pub fn conformal_square_to_disc(x: f64, y: f64) -> (f64, f64, bool) {
     let (hq, dq) = crate::elliptic::slh_quarter(y * half_k);
     let r = 1.0 / (1.0 + (hp * hp) * (hq * hq));
     let (u, v) = (hp * dq * r, hq * dp * r);
-    let inside = x.abs() <= 1.0 && y.abs() <= 1.0;
-    let (u, v) = nan_unless(inside, u, v);
+    let (inside, near) = square_masks(x, y);
+    let (u, v) = nan_unless(near, u, v);
     let corner = x.abs() == 1.0 && y.abs() == 1.0;
-    (u, v, inside & (corner | !(u * u + v * v <= 1.0)))
+    (u, v, near & (!inside | corner | !(u * u + v * v <= 1.0)))
 }
 
 /// `disc/conformal` disc -> square for any point, branch-free:
@@ -226,10 +238,11 @@ pub fn conformal_disc_to_square(u: f64, v: f64) -> (f64, f64, bool) {
     let y = (a * r.im + b * r.re) * k;
     let (x, y) = (pick(mask(u.is_sign_negative()), -x, x), pick(mask(v.is_sign_negative()), -y, y));
     let inside = a * a + b * b <= 1.0;
-    let (x, y) = nan_unless(inside, clamp_unit(x), clamp_unit(y));
+    let near = a * a + b * b <= crate::domain::DISC_SLACK;
+    let (x, y) = nan_unless(near, clamp_unit(x), clamp_unit(y));
     let corner = c == 0.0 && d == 0.0;
     let rim = ((1.0 - a * a) - b * b).abs() <= 2.0 * RIM_ULPS;
-    (x, y, inside & (corner | rim | o1 | o2 | o3))
+    (x, y, near & (!inside | corner | rim | o1 | o2 | o3 | near_corner(u, v)))
 }
 
 #[cfg(test)]

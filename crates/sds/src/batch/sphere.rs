@@ -188,11 +188,13 @@ fn forward_point<const DEG: bool, const HEMI: bool>(p: f64, q: f64, radius: &imp
 /// `reduce_lon`; in degrees |lon| >= 360, below which `lon % 360` is lon).
 #[inline(always)]
 pub(super) fn point_in<const DEG: bool>(p: f64, q: f64) -> (f64, f64, bool, bool) {
+    // |lat| up to 4 ulp beyond the pole is the pole (crate::domain): clamped, as the generic code
     if DEG {
-        let ok = (q.abs() <= 90.0) & p.is_finite();
+        let ok = (q.abs() <= crate::domain::LAT_DEG_SLACK) & p.is_finite();
         (p.to_radians(), q.to_radians().clamp(-FRAC_PI_2, FRAC_PI_2), ok, !(p.abs() < 360.0))
     } else {
-        (p, q, p.is_finite() & (q.abs() <= FRAC_PI_2), !(p.abs() <= 8.0 * PI))
+        let ok = p.is_finite() & (q.abs() <= crate::domain::LAT_SLACK);
+        (p, q.clamp(-FRAC_PI_2, FRAC_PI_2), ok, !(p.abs() <= 8.0 * PI))
     }
 }
 
@@ -234,13 +236,14 @@ pub(super) fn latitude(theta: f64) -> f64 {
 fn inverse_point<const DEG: bool>(u: f64, v: f64, colat: &impl Fn(f64, f64, f64, f64) -> f64) -> (f64, f64, bool) {
     // from_map, then disc_to_polar and latitude_of
     let (n2, r, lon, tiny) = polar(u, v);
-    let ok = n2 <= 1.0;
+    // within the 4-ulp slack outside the disc (crate::domain): the generic code's rim point
+    let ok = n2 <= crate::domain::DISC_SLACK;
     let lat = latitude(colat(u, v, n2, r));
     // from_centre: longitude 0 at a pole, wrap_lon (redone if it would act)
     let wrap = (lon > PI) | (lon <= -PI);
     let lon = pick(mask(lat.abs() == FRAC_PI_2), 0.0, lon);
     let (lon, lat) = if DEG { degrees_out(lon, lat) } else { (lon, lat) };
-    let redo = ok & (tiny | wrap);
+    let redo = ok & (tiny | wrap | !(n2 <= 1.0));
     let ok = mask(ok);
     (pick(ok, lon, f64::NAN), pick(ok, lat, f64::NAN), redo)
 }

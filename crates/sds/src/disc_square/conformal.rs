@@ -116,6 +116,9 @@ fn slh<T: Real>(t: T) -> (T, T) {
     (s * d / c, T::cst(1.0) + (g * g).scale(0.5))
 }
 
+/// How far (4 ulp of 1) a rim point's image may be moved onto the border (see disc_to_square).
+const RIM_SNAP: f64 = 4.0 * f64::EPSILON;
+
 /// Disc -> square. Expects a point of the closed unit disc (the caller checks and clamps).
 ///
 /// `x + iy = (2/K) omega R_F(1 - i omega^2, 1, 1 + i omega^2)`, omega = u + iv, computed for
@@ -124,9 +127,6 @@ fn slh<T: Real>(t: T) -> (T, T) {
 /// (y = 0 exactly), on the diagonals (x = y exactly) and at the corners
 /// (+-1/sqrt2, +-1/sqrt2) -> (+-1, +-1); inputs past a corner by a rounding are treated as the
 /// corner. Accuracy: see the unit tests.
-/// How far (8 ulp of 1) a rim point's image may be moved onto the border (see disc_to_square).
-const RIM_SNAP: f64 = 4.0 * f64::EPSILON;
-
 #[inline]
 pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
     let (nu, nv) = (u.value().is_sign_negative(), v.value().is_sign_negative());
@@ -134,8 +134,34 @@ pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
     // c = 1 - 2ab with ab's rounding error put back (1 - 2 fl(ab) is exact where c is small)
     let p = a * b;
     let e = two_prod_err(a.value(), b.value(), p.value());
-    let mut c = (T::cst(1.0) - p.scale(2.0)) - T::cst(2.0 * e);
+    let c = (T::cst(1.0) - p.scale(2.0)) - T::cst(2.0 * e);
     let d = (a - b) * (a + b);
+    let (x, y) = from_corner_argument(a, b, c, d, || crate::eft::one_minus_norm2(a.value(), b.value()));
+    (signed(x, nu), signed(y, nv))
+}
+
+/// [`disc_to_square`] next to a corner, for a caller that knows the point's distance to the
+/// corner better than the point's rounded coordinates do (the sphere layouts,
+/// `crate::layout::corner`): `g = 1 - u^2 - v^2` and `e = |v| - |u|`, each to its own relative
+/// precision. The vanishing argument is then `1 + i omega^2 = (g + e^2) - i e (|u| + |v|)` for
+/// (|u|, |v|): exact at the corner (g = e = 0 gives the corner exactly), and next to it the
+/// output's error is the rounding of g and e times the map's conditioning, not the rounding of
+/// u and v (an absolute 1e-16) through the square root (1e-8).
+#[inline]
+pub fn disc_to_square_near_corner<T: Real>(u: T, v: T, g: T, e: T) -> (T, T) {
+    let (nu, nv) = (u.value().is_sign_negative(), v.value().is_sign_negative());
+    let (a, b) = (signed(u, nu), signed(v, nv));
+    let c = g + e.sq();
+    let d = -(e * (a + b));
+    let (x, y) = from_corner_argument(a, b, c, d, || g.value());
+    (signed(x, nu), signed(y, nv))
+}
+
+/// `(2/K) omega R_F(1 - i omega^2, 1, 1 + i omega^2)` for omega = a + ib (a, b >= 0) from
+/// `1 + i omega^2 = c + i d` given; `rim_gap` is 1 - a^2 - b^2 (asked only off the corner).
+#[inline(always)]
+fn from_corner_argument<T: Real>(a: T, b: T, c: T, d: T, rim_gap: impl FnOnce() -> f64) -> (T, T) {
+    let mut c = c;
     // Past the corner by a rounding: treat as on the rim there.
     if c.value() < 0.0 {
         c = with_value(c, 0.0);
@@ -149,7 +175,7 @@ pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
     if corner {
         x = with_value(x, 1.0);
         y = with_value(y, 1.0);
-    } else if crate::eft::one_minus_norm2(a.value(), b.value()).abs() <= super::squircle::RIM_ULPS {
+    } else if rim_gap().abs() <= super::squircle::RIM_ULPS {
         // On the rim to rounding, and the result within RIM_SNAP of the border: exactly onto
         // it (x = 1 where a >= b; the map keeps the diagonal); else the few ulp by which x falls
         // short of 1 come back, next to whole-sphere Lambert's opposite pole, as sqrt(8 dr) =
@@ -161,7 +187,7 @@ pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
             *big = with_value(*big, 1.0);
         }
     }
-    (signed(x, nu), signed(y, nv))
+    (x, y)
 }
 
 /// Square -> disc. Expects a point of the closed unit square (the caller checks and clamps).

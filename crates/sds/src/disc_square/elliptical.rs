@@ -56,9 +56,14 @@ fn coordinate<T: Real>(a: T, b: T) -> T {
 /// sqrt(P) + sqrt(M) of the coordinate along `a`'s axis (between 2 and 2 sqrt 2 + 1 in the disc).
 #[inline(always)]
 pub(crate) fn denominator<T: Real>(a: T, b: T) -> T {
+    denominator_from(a, b, sqrt2_minus_sum(a.abs(), b.abs()))
+}
+
+/// [`denominator`] with `m1 = sqrt2 - |a| - |b|` given.
+#[inline(always)]
+fn denominator_from<T: Real>(a: T, b: T, m1: T) -> T {
     let (aa, ab) = (a.abs(), b.abs());
     let p = (T::cst(SQRT_2) + aa - ab) * (T::cst(SQRT_2) + aa + ab);
-    let m1 = sqrt2_minus_sum(aa, ab);
     let m1 = if m1.value() > 0.0 { m1 } else { T::cst(0.0) };
     let m = m1 * (T::cst(SQRT_2) - aa + ab);
     let root_m = if m.value() > 0.0 { m.sqrt() } else { T::cst(0.0) };
@@ -70,7 +75,32 @@ pub(crate) fn denominator<T: Real>(a: T, b: T) -> T {
 pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
     let (x, y) = (coordinate(u, v), coordinate(v, u));
     // Only next to a corner (|u| + |v| close to sqrt 2) does the rim need the exact test.
-    if u.value().abs() + v.value().abs() < NEAR_CORNER_SUM || one_minus_norm2(u.value(), v.value()).abs() > RIM_ULPS {
+    if u.value().abs() + v.value().abs() < NEAR_CORNER_SUM {
+        return (x, y);
+    }
+    onto_border(u, v, x, y, one_minus_norm2(u.value(), v.value()), false)
+}
+
+/// [`disc_to_square`] next to a corner, for a caller that knows the point's distance to the
+/// corner better than the point's rounded coordinates do (the sphere layouts,
+/// `crate::layout::corner`): `g = 1 - u^2 - v^2` and `e = |v| - |u|`, each to its own relative
+/// precision. The vanishing factor is then `sqrt2 - |u| - |v| = (2g + e^2) / (sqrt2 + |u| + |v|)`
+/// (as (|u| + |v|)^2 = 2(1 - g) - e^2), with the precision of g and e; the corner is exact.
+#[inline]
+pub fn disc_to_square_near_corner<T: Real>(u: T, v: T, g: T, e: T) -> (T, T) {
+    let (au, av) = (u.abs(), v.abs());
+    let m1 = (g.scale(2.0) + e.sq()) / ((T::cst(SQRT_2) + au) + av);
+    let coordinate = |a: T, b: T| a.scale(2.0 * SQRT_2) / denominator_from(a, b, m1);
+    let (x, y) = (coordinate(u, v), coordinate(v, u));
+    onto_border(u, v, x, y, g.value(), e.value() == 0.0)
+}
+
+/// A point on the rim to rounding (|rim| = |1 - u^2 - v^2| within 4 ulp) next to a corner
+/// exactly onto the border (onto the corner if `diagonal`: the caller knows the point to be on
+/// the diagonal exactly, which its rounded coordinates may not be).
+#[inline(always)]
+fn onto_border<T: Real>(u: T, v: T, x: T, y: T, rim: f64, diagonal: bool) -> (T, T) {
+    if rim.abs() > RIM_ULPS {
         return (x, y);
     }
     // A point on the rim to rounding (the inverse image of a border point is one, within
@@ -81,7 +111,9 @@ pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
     // The derivative is the formula's.
     let (uv, vv) = (u.value(), v.value());
     let root2 = |t: f64| (t * SQRT_2 + t * SQRT_2_LO).clamp(-1.0, 1.0);
-    let (bx, by) = if uv.abs() >= vv.abs() { (uv.signum(), root2(vv)) } else { (root2(uv), vv.signum()) };
+    let (bx, by) = if diagonal {
+        (uv.signum(), vv.signum())
+    } else if uv.abs() >= vv.abs() { (uv.signum(), root2(vv)) } else { (root2(uv), vv.signum()) };
     (x + T::cst(bx - x.value()), y + T::cst(by - y.value()))
 }
 

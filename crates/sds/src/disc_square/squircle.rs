@@ -52,6 +52,28 @@ pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
     // precision as it vanishes.
     let rim = one_minus_norm2(u.value(), v.value());
     let w = w + T::cst(rim.max(0.0) - w.value());
+    near_corner(u, v, w, c, rim, false)
+}
+
+/// [`disc_to_square`] next to a corner, for a caller that knows the point's distance to the
+/// corner better than the point's rounded coordinates do (the sphere layouts,
+/// `crate::layout::corner`): `g = 1 - u^2 - v^2` and `e = |v| - |u|`, each to its own relative
+/// precision; then `1 - q = g + (e (|u| + |v|) / h)^2` keeps the precision of g and e, and the
+/// corner (g = e = 0) is exact.
+#[inline]
+pub fn disc_to_square_near_corner<T: Real>(u: T, v: T, g: T, e: T) -> (T, T) {
+    let h = u.hypot(v);
+    let c = -(e * (u.abs() + v.abs())) / h;
+    let w = if g.value() > 0.0 { g } else { g + T::cst(-g.value()) };
+    near_corner(u, v, w, c, g.value(), e.value() == 0.0)
+}
+
+/// The factor sqrt(2 / (1 + sqrt(1 - q))) from `w = 1 - h^2 >= 0` and `c = cos(2 phi) h`, and a
+/// point with |rim| = |1 - h^2| within 4 ulp onto the border (onto the corner if `diagonal`: the
+/// caller knows the point to be on the diagonal exactly, which its rounded coordinates may not
+/// be).
+#[inline(always)]
+fn near_corner<T: Real>(u: T, v: T, w: T, c: T, rim: f64, diagonal: bool) -> (T, T) {
     let root = (w + c.sq()).sqrt();
     let g = (T::cst(2.0) / (T::cst(1.0) + root)).sqrt();
     let (x, y) = (u * g, v * g);
@@ -63,7 +85,9 @@ pub fn disc_to_square<T: Real>(u: T, v: T) -> (T, T) {
     // exact; otherwise the rounding of the rim point's radius, amplified by the square root,
     // would move the result along the border by up to 1e-8. The derivative is the formula's.
     let (au, av) = (u.value().abs(), v.value().abs());
-    let (bx, by) = if au >= av {
+    let (bx, by) = if diagonal {
+        (u.value().signum(), v.value().signum())
+    } else if au >= av {
         (u.value().signum(), v.value() / au)
     } else {
         (u.value() / av, v.value().signum())

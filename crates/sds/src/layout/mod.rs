@@ -6,4 +6,5 @@
 //! need that are more than one line: the quincuncial arrangement and the aspect.
 
 pub mod aspect;
+pub mod corner;
 pub mod quincuncial;

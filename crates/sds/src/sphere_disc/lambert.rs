@@ -41,3 +41,18 @@ pub fn colatitude_of_point<T: Real>(u: T, v: T, r: T) -> T {
     let w = w + T::cst(exact - w.value());
     r.atan2(w.sqrt()).scale(2.0)
 }
+
+/// `1 - r^2` of the hemisphere radius `sqrt2 sin(theta/2)` as a function of the latitude
+/// (`r^2 = 1 - cos theta = 1 - sin(lat)`): `sin(lat)`, 0 exactly on the equator, with its relative
+/// precision next to it (for the singular corners, `crate::layout::corner`).
+#[inline(always)]
+pub fn hemisphere_rim_gap<T: Real>(lat: T) -> T {
+    lat.sin()
+}
+
+/// `1 - r^2` of the whole-sphere radius `sin(theta/2)` as a function of `p = pi - theta`, the
+/// angular distance from the opposite pole: `cos^2(theta/2) = sin^2(p/2)`, 0 exactly at the pole.
+#[inline(always)]
+pub fn sphere_rim_gap<T: Real>(p: T) -> T {
+    p.scale(0.5).sin().sq()
+}

@@ -24,3 +24,12 @@ pub fn colatitude<T: Real>(r: T, beta: f64) -> T {
     let one_minus_r2 = (T::cst(1.0) - r) * (T::cst(1.0) + r);
     (r / (T::cst(1.0) + one_minus_r2.scale(beta)).sqrt()).atan().scale(2.0)
 }
+
+/// `1 - r^2` as a function of the latitude: with tau = tan(theta/2) (the stereographic radius),
+/// `1 - r^2 = (1 - tau^2) / (1 + beta tau^2)`, and `1 - tau^2` in the stereographic projection's
+/// cancellation-free form: 0 exactly on the equator, with its relative precision next to it.
+#[inline(always)]
+pub fn hemisphere_rim_gap<T: Real>(lat: T, beta: f64) -> T {
+    let tau = super::stereographic::radius(crate::sphere_disc::colatitude_of(lat));
+    super::stereographic::hemisphere_rim_gap(lat) / (T::cst(1.0) + tau.sq().scale(beta))
+}

@@ -146,7 +146,7 @@ impl Projection {
 }
 
 /// pi/2 = FRAC_PI_2 + FRAC_PI_2_LO to about 1e-33.
-const FRAC_PI_2_LO: f64 = 6.123233995736766e-17;
+pub(crate) const FRAC_PI_2_LO: f64 = 6.123233995736766e-17;
 
 /// The colatitude of a latitude in [-pi/2, pi/2], `pi/2 - lat`, exact for the f64 input: the
 /// f64 value of pi/2 is 6.1e-17 short of the true pole, which would otherwise be a relative error
