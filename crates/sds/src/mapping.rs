@@ -15,7 +15,7 @@ use crate::disc_square::Method;
 use crate::domain::{clamp_disc, clamp_square, snap_disc, snap_lat, snap_square};
 use crate::layout::aspect::{clamp_lat, wrap_lon, Aspect};
 use crate::layout::corner::{self, Meridians};
-use crate::layout::quincuncial::{diamond_to_square, fold, in_diamond, square_to_diamond};
+use crate::layout::quincuncial::{diamond_to_square, fold, in_diamond, onto_seam, square_to_diamond};
 use crate::real::Real;
 use crate::sphere_disc::{colatitude_of, disc_to_polar, latitude_of, polar_to_disc, Projection};
 
@@ -126,7 +126,7 @@ impl Mapping {
                 let gap = || corner::hemisphere_gap(p, lat);
                 let (sx, sy) = corner::disc_to_square(m, u, v, lon, Meridians::Quincuncial, gap);
                 let (x, y) = square_to_diamond(sx, sy);
-                let (x, y) = if north { (x, y) } else { fold(x, y) };
+                let (x, y) = if north { (x, y) } else { fold_seam(x, y, lon.value()) };
                 clamp_square(x, y)
             }
             Layout::DiscSquare(_) => unreachable!(),
@@ -291,6 +291,14 @@ fn rim_exact<T: Real>(r: T, a: T, b: T, m: Option<Method>) -> T {
 #[inline(always)]
 fn on_square_border<T: Real>(a: T, b: T) -> bool {
     a.value().abs() == 1.0 || b.value().abs() == 1.0
+}
+
+/// The southern hemisphere's fold, a point exactly on a seam meridian first put onto its axis
+/// (`onto_seam`: the tie rule then picks its image).
+#[inline(always)]
+fn fold_seam<T: Real>(x: T, y: T, lon: f64) -> (T, T) {
+    let (x, y) = onto_seam(x, y, lon);
+    fold(x, y)
 }
 
 /// Northern hemisphere (lat >= 0) -> disc.

@@ -120,8 +120,8 @@ fn forward_point<const DEG: bool>(
 ) -> (f64, f64, bool) {
     let (u, v, north, ok, redo) = to_disc_point::<DEG>(p, q, radius);
     let (sx, sy, corner) = to_square(u, v);
-    let (x, y) = from_square_point(sx, sy, north, ok);
-    (x, y, ok & (redo | corner))
+    let (x, y, seam) = from_square_point(sx, sy, north, ok);
+    (x, y, ok & (redo | corner | seam))
 }
 
 /// The first half of [`forward_point`]: the sphere point to the disc point of its hemisphere,
@@ -135,17 +135,22 @@ fn to_disc_point<const DEG: bool>(p: f64, q: f64, radius: &impl Fn(f64) -> f64) 
     (u, v, north, ok, ok & (far | outside))
 }
 
+/// A southern diamond point this close to an axis may be on a seam meridian, which the generic
+/// code puts exactly onto the axis (`layout::quincuncial::onto_seam`): redone there.
+const SEAM_BAND: f64 = 64.0 * f64::EPSILON;
+
 /// The second half of [`forward_point`]: the hemisphere square point to the map, NaN where the
-/// sphere point was not in the domain.
+/// sphere point was not in the domain, and whether it is a southern point next to a seam.
 #[inline(always)]
-fn from_square_point(sx: f64, sy: f64, north: bool, ok: bool) -> (f64, f64) {
+fn from_square_point(sx: f64, sy: f64, north: bool, ok: bool) -> (f64, f64, bool) {
     // square_to_diamond, the south folded out of the diamond, clamp_square
     let (x, y) = ((sx + sy) * 0.5, (sy - sx) * 0.5);
+    let seam = !north & ((x.abs() <= SEAM_BAND) | (y.abs() <= SEAM_BAND));
     let (fx, fy) = fold(x, y);
     let n = mask(north);
     let (x, y) = (unit(pick(n, x, fx)), unit(pick(n, y, fy)));
     let ok = mask(ok);
-    (pick(ok, x, f64::NAN), pick(ok, y, f64::NAN))
+    (pick(ok, x, f64::NAN), pick(ok, y, f64::NAN), seam)
 }
 
 /// The forward with the conformal method on CPUs with AVX-512 (F, DQ), three passes a chunk: the
@@ -184,7 +189,7 @@ fn conformal_staged(
                 disc_points_avx512::<false>(a, b, u, v, &mut north, &mut ok, &mut redo, radius);
             }
             super::avx512::conformal_disc_to_square(u, v, sx, sy, &method);
-            onto_map_avx512(sx, sy, &north, &ok, oa, ob);
+            onto_map_avx512(sx, sy, &north, &ok, oa, ob, &mut redo);
         }
         for i in 0..n {
             if redo[i] {
@@ -224,9 +229,11 @@ unsafe fn disc_points_avx512<const DEG: bool>(
 /// The CPU must have AVX-512F and DQ.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq")]
-unsafe fn onto_map_avx512(sx: &[f64], sy: &[f64], north: &[bool], ok: &[bool], oa: &mut [f64], ob: &mut [f64]) {
-    for i in 0..sx.len().min(sy.len()).min(north.len()).min(ok.len()).min(oa.len()).min(ob.len()) {
-        (oa[i], ob[i]) = from_square_point(sx[i], sy[i], north[i], ok[i]);
+unsafe fn onto_map_avx512(sx: &[f64], sy: &[f64], north: &[bool], ok: &[bool], oa: &mut [f64], ob: &mut [f64], redo: &mut [bool]) {
+    for i in 0..sx.len().min(sy.len()).min(north.len()).min(ok.len()).min(oa.len()).min(ob.len()).min(redo.len()) {
+        let seam;
+        (oa[i], ob[i], seam) = from_square_point(sx[i], sy[i], north[i], ok[i]);
+        redo[i] |= ok[i] & seam;
     }
 }
 

@@ -17,6 +17,9 @@
 //! folds into the square. (The published code's `x*y >= 0` test sends x = 0, y < 0 to (1 - y, 1),
 //! outside the square.) The south pole, the diamond's centre, folds to the corner (1, 1).
 
+use core::f64::consts::{FRAC_PI_2, PI};
+
+use crate::layout::aspect::wrap_lon;
 use crate::real::Real;
 
 /// The hemisphere square (sx, sy) rotated and scaled into the inner diamond.
@@ -35,6 +38,28 @@ pub fn diamond_to_square<T: Real>(x: T, y: T) -> (T, T) {
 #[inline(always)]
 pub fn in_diamond(x: f64, y: f64) -> bool {
     x.abs() + y.abs() <= 1.0
+}
+
+/// A southern point exactly on a seam meridian (lon = 0, +-pi/2, pi, as f64 values; its diamond
+/// point is on an axis: x = 0 for 0 and pi, y = 0 for +-pi/2) put exactly onto that axis, so that
+/// the fold's tie rule (by value, to the non-negative side) picks its image rather than the
+/// rounding of its disc point, which leaves it an ulp to either side. Other points unchanged.
+///
+/// So the seam images are: lon 0 -> (1 - t, -1) (the right half of the bottom edge), lon 90 ->
+/// (1, 1 - t) (the upper half of the right edge), lon -90 -> (-1, 1 - t) (the upper half of the
+/// left edge), lon 180 -> (1 - t, 1) (the right half of the top edge), t in [0, 1] growing from
+/// the equator to the pole; PROJ's `peirce_q` picks the mirror image on two of the four seams
+/// (docs/errors.md, Differences from PROJ).
+#[inline(always)]
+pub fn onto_seam<T: Real>(x: T, y: T, lon: f64) -> (T, T) {
+    let l = wrap_lon(lon);
+    if l == 0.0 || l == PI {
+        (x - T::cst(x.value()), y)
+    } else if l.abs() == FRAC_PI_2 {
+        (x, y - T::cst(y.value()))
+    } else {
+        (x, y)
+    }
 }
 
 /// Mirror a point across its quadrant's edge of the diamond (the fold, and also its inverse).
@@ -63,5 +88,35 @@ mod tests {
         }
         assert_eq!(fold(0.0, 0.0), (1.0, 1.0));
         assert_eq!(fold(0.0, -0.5), (0.5, -1.0));
+    }
+
+    /// The seam ties (`onto_seam`'s documentation): a southern point on lon = 0, 90, -90, 180
+    /// degrees goes to the half of its edge the tie rule names, whatever the rounding of its disc
+    /// point, for every quincuncial spec, radians and degrees, the scalar API and the kernels.
+    #[test]
+    fn seam_ties_pick_the_documented_image() {
+        use crate::spec::parse;
+        for p in ["lambert", "stereographic", "harmonic-mean", "mixture", "equidistant"] {
+            for m in ["stretch", "shirley", "squircle", "elliptical", "conformal"] {
+                let spec = format!("quincuncial/{p}/{m}");
+                let map = parse(&spec).unwrap();
+                for lat in [-1e-9, -10.0, -45.0, -80.0, -89.999] {
+                    for (lon, edge) in [(0.0, 0), (90.0, 1), (-90.0, 2), (180.0, 3), (-180.0, 3), (360.0, 0)] {
+                        let (mut x, mut y) = ([0.0; 1], [0.0; 1]);
+                        map.forward_f64(&[lon], &[lat], &mut x, &mut y, true).unwrap();
+                        let (a, b) = map.forward(f64::to_radians(lon % 360.0), f64::to_radians(lat));
+                        for (x, y) in [(x[0], y[0]), (a, b)] {
+                            let ok = match edge {
+                                0 => y == -1.0 && x >= 0.0 && x < 1.0,
+                                1 => x == 1.0 && y >= 0.0 && y < 1.0,
+                                2 => x == -1.0 && y >= 0.0 && y < 1.0,
+                                _ => y == 1.0 && x >= 0.0 && x < 1.0,
+                            };
+                            assert!(ok, "{spec} ({lon}, {lat}) -> ({x}, {y})");
+                        }
+                    }
+                }
+            }
+        }
     }
 }
