@@ -158,6 +158,31 @@ def report(block, title, idx, a, b, g1, g2, err=None, tol=None, expected=None, l
     return '\n'.join(lines)
 
 
+def slack_points(kind, a, b, f32):
+    """(mask, boundary points) of the inputs outside the closed domain by at most 4 ulp of their
+    dtype (crates/sds/src/domain.rs), with the boundary point each is taken as."""
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    eps = 2.0 ** -23 if f32 else 2.0 ** -52
+    with np.errstate(all='ignore'):
+        if kind == 'disc':
+            n2 = a * a + b * b
+            near = (n2 > 1) & (n2 <= (1 + 4 * eps) ** 2)
+            h = np.where(near, np.hypot(a, b), 1.0)
+            sa, sb = a * (1 / h), b * (1 / h)
+            # onto the rim, then an ulp inward until inside, as clamp_disc does
+            for _ in range(8):
+                out = near & (sa * sa + sb * sb > 1)
+                sa, sb = np.where(out, sa * (1 - 2.0 ** -52), sa), np.where(out, sb * (1 - 2.0 ** -52), sb)
+            return near, (sa, sb)
+        if kind == 'square':
+            top = 1 + 4 * eps
+            near = ~in_target('square', a, b) & (np.abs(a) <= top) & (np.abs(b) <= top)
+            return near, (np.clip(a, -1, 1), np.clip(b, -1, 1))
+        top = (float(np.float32(math.pi / 2)) if f32 else math.pi / 2) + 4 * eps
+        near = np.isfinite(a) & (np.abs(b) > math.pi / 2) & (np.abs(b) <= top)
+        return near, (a, np.clip(b, -math.pi / 2, math.pi / 2))
+
+
 def in_target(kind, g1, g2):
     g1, g2 = np.asarray(g1, np.float64), np.asarray(g2, np.float64)
     if kind == 'disc':
@@ -182,7 +207,18 @@ def test_golden(block):
     problems = []
 
     if block.kind == 'out-of-domain':
-        bad = np.flatnonzero(~(np.isnan(g1) & np.isnan(g2)))
+        # The 4-ulp rule (crates/sds/src/domain.rs, issue 17), newer than the generator: an input
+        # at most 4 ulp outside the closed domain is its boundary point, so it gives the boundary
+        # point's image, not NaN (the disc points 1 + 2^-52 and (0.7071067811865476, +-0.7071067811865476)
+        # of the out-of-domain blocks; the square's 1 + 2^-52).
+        near, (s1, s2) = slack_points(input_kind(block), a, b, block.dtype == 'f32')
+        if near.any():
+            h1, h2 = call(block, s1[near].astype(dtype), s2[near].astype(dtype))
+            same = ((g1[near] == h1) | np.isnan(g1[near]) & np.isnan(h1)) & ((g2[near] == h2) | np.isnan(g2[near]) & np.isnan(h2))
+            bad = np.flatnonzero(near)[~same]
+            if len(bad):
+                problems.append(report(block, 'expected the boundary point\'s image (4-ulp rule)', bad, a, b, g1, g2))
+        bad = np.flatnonzero(~near & ~(np.isnan(g1) & np.isnan(g2)))
         if len(bad):
             problems.append(report(block, 'expected NaN (out of the domain)', bad, a, b, g1, g2))
         assert not problems, '\n'.join(problems)

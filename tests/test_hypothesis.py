@@ -5,7 +5,9 @@ For every spec and option variant, in float64 and float32, on arbitrary floats (
 subnormals, huge values, signed zeros) and on points drawn from the closed domain:
 - both outputs NaN, or both finite; finite outputs inside the closed target, by the same
   predicates as crates/sds/src/domain.rs (u*u + v*v <= 1, |x| <= 1 and |y| <= 1);
-- NaN exactly for the points outside the domain;
+- NaN exactly for the points outside the domain, where a point at most 4 ulp outside the closed
+  disc, square or latitude range (in the input's dtype) is in it (the 4-ulp rule,
+  crates/sds/src/domain.rs: `accepts_map`, `membership`);
 - the round trip from the domain to 1e-12, except at the documented ill-conditioned places
   (tests/test_roundtrip.py's docstring): whole-sphere Lambert next to the opposite pole, the
   square-root corners of squircle, elliptical and conformal;
@@ -60,13 +62,29 @@ def in_map(m, x, y):
         return (np.abs(x) <= 1) & (np.abs(y) <= 1)
 
 
-def membership(m, a, b, band=1e-13):
-    """(inside, ambiguous) for forward-domain points (radians on the sphere)."""
+# The 4-ulp rule (crates/sds/src/domain.rs): inputs this far outside are the boundary point.
+def _eps(f32):
+    return 2.0 ** -23 if f32 else 2.0 ** -52
+
+
+def accepts_map(m, x, y, f32=False):
+    """Does the inverse take (x, y): the closed map or within 4 ulp of it?"""
+    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    with np.errstate(all="ignore"):
+        if m.codomain == "disc":
+            return x * x + y * y <= (1 + 4 * _eps(f32)) ** 2
+        return (np.abs(x) <= 1 + 4 * _eps(f32)) & (np.abs(y) <= 1 + 4 * _eps(f32))
+
+
+def membership(m, a, b, band=1e-13, f32=False):
+    """(inside, ambiguous) for forward-domain points (radians on the sphere), by the 4-ulp rule."""
     a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
     with np.errstate(all="ignore"):
         if m.domain == "disc":
-            return a * a + b * b <= 1, np.zeros(a.shape, bool)
-        ok = np.isfinite(a) & (np.abs(b) <= np.pi / 2)
+            return a * a + b * b <= (1 + 4 * _eps(f32)) ** 2, np.zeros(a.shape, bool)
+        top = (HALF_PI32 if f32 else np.pi / 2) + 4 * _eps(f32)
+        ok = np.isfinite(a) & (np.abs(b) <= top)
+        b = np.clip(b, -np.pi / 2, np.pi / 2)
         if m.domain == "sphere":
             return ok, np.zeros(a.shape, bool)
         if not _oblique(m):
@@ -148,7 +166,7 @@ def test_inverse_on_arbitrary_floats_is_nan_or_a_point_of_the_domain(spec, pts):
     x, y = _arrays(pts)
     a, b = m.inverse(x, y)
     assert np.array_equal(np.isnan(a), np.isnan(b)), spec
-    ok = in_map(m, x, y)
+    ok = accepts_map(m, x, y)
     assert np.array_equal(np.isfinite(a), ok), (spec, x, y, a, b)
     check_domain_outputs(m, a[ok], b[ok], spec)
     x2, y2 = m.forward(a[ok], b[ok])
@@ -212,7 +230,7 @@ def test_float32_in_float32_out_and_every_output_invertible(spec, pts):
         assert np.all((p > -PI32) & (p <= PI32) & (np.abs(q) <= HALF_PI32)), spec
     # inverse of arbitrary f32 map points
     p, q = m.inverse(a, b)
-    ok = in_map(m, a.astype(np.float64), b.astype(np.float64))
+    ok = accepts_map(m, a, b, f32=True)
     assert np.array_equal(np.isfinite(p), ok), spec
     x2, y2 = m.forward(p[ok], q[ok])
     assert np.all(np.isfinite(x2) & np.isfinite(y2)), f"{spec}: an f32 inverse output without a forward image"

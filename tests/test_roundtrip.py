@@ -95,12 +95,14 @@ def test_outputs_stay_in_the_closed_target(spec, rng):
 def test_out_of_domain_is_nan_and_never_raises(spec):
     m = sds.Mapping(spec)
     nan, inf = np.nan, np.inf
+    # 5 ulp outside: past the 4-ulp rule (crates/sds/src/domain.rs), which takes 1 + 4 ulp as 1
+    out, lat_out = 1 + 5 * 2**-52, np.pi / 2 + 5 * 2**-52
     if m.domain == "disc":
-        a = np.array([1 + 2**-52, 0, 0.8, nan, inf, -inf, 0])
-        b = np.array([0, -1 - 2**-52, 0.7, 0, 0, 0, nan])
+        a = np.array([out, 0, 0.8, nan, inf, -inf, 0])
+        b = np.array([0, -out, 0.7, 0, 0, 0, nan])
     else:
         a = np.array([0, 0, nan, inf, -inf, 0, 0])
-        b = np.array([np.pi / 2 + 1e-15, -2.0, 0, 0, 0, nan, inf])
+        b = np.array([lat_out, -2.0, 0, 0, 0, nan, inf])
         if m.domain == "hemisphere" and "lat0" not in spec:
             south = "center=south" in spec
             a = np.append(a, 0.3)
@@ -108,11 +110,11 @@ def test_out_of_domain_is_nan_and_never_raises(spec):
     x, y = m.forward(a, b)
     assert np.all(np.isnan(x) & np.isnan(y)), (spec, x, y)
     if m.codomain == "disc":
-        p = np.array([1 + 2**-52, 0.8, nan, inf, 0])
+        p = np.array([out, 0.8, nan, inf, 0])
         q = np.array([0, 0.7, 0, 0, -inf])
     else:
-        p = np.array([1 + 2**-52, 0, nan, inf, 2.0])
-        q = np.array([0, -1 - 2**-52, 0, 0, nan])
+        p = np.array([out, 0, nan, inf, 2.0])
+        q = np.array([0, -out, 0, 0, nan])
     u, v = m.inverse(p, q)
     assert np.all(np.isnan(u) & np.isnan(v)), (spec, u, v)
 
