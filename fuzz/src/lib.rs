@@ -22,23 +22,9 @@ use sds::domain::{in_disc, in_square};
 use sds::layout::aspect::Aspect;
 use sds::{Domain, Layout, Mapping, Method, Projection};
 
-/// Options beyond the defaults, as in crates/sds/tests/properties.rs.
-pub const OPTION_SPECS: &[&str] = &[
-    "hemisphere/mixture,beta=0",
-    "hemisphere/mixture,beta=1",
-    "quincuncial/mixture/squircle,beta=0.7",
-    "hemisphere/lambert,center=south",
-    "sphere/equidistant/squircle,center=south",
-    "quincuncial/stereographic/conformal,center=south",
-    "quincuncial/lambert/shirley,lat0=48.2,lon0=16.4",
-    "hemisphere/stereographic,lat0=-33.9,lon0=151.2",
-    "sphere/lambert,lat0=0,lon0=-90",
-    "hemisphere/equidistant,lat0=-90",
-    "sphere/harmonic-mean/elliptical,lat0=-90,lon0=180",
-    "hemisphere/lambert/squircle,lat0=0,lon0=0",
-    "quincuncial/equidistant/stretch,lat0=30,lon0=-1e300",
-    "hemisphere/mixture/elliptical,beta=0.25,center=south",
-];
+/// Options beyond the defaults: the catalogue's list (also that of the property tests and the
+/// Python tests).
+pub use sds::catalogue::OPTION_SPECS;
 
 /// One spec and what the checks need to know about it.
 pub struct Case {
@@ -130,27 +116,11 @@ impl Case {
 
     /// Is the round trip through map point (x, y) in an ill-conditioned place (see the crate doc)?
     fn ill_conditioned(&self, a: f64, b: f64, x: f64, y: f64, within: f64) -> bool {
-        if self.m.codomain() == Domain::Square
-            && matches!(self.method, Some(Method::Squircle | Method::Elliptical | Method::Conformal))
-        {
-            let q = self.quincuncial();
-            for sx in [-1.0, 1.0] {
-                for sy in [-1.0, 1.0] {
-                    let c = if q { (0.5 * (sx + sy), 0.5 * (sy - sx)) } else { (sx, sy) };
-                    if (x - c.0).abs().max((y - c.1).abs()) < within {
-                        return true;
-                    }
-                }
-            }
-            if q {
-                for c in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
-                    if (x - c.0).abs().max((y - c.1).abs()) < within {
-                        return true;
-                    }
-                }
-            }
+        // the square-root singular points of the map (the catalogue's)
+        if self.m.singular_map_points().into_iter().any(|(cx, cy)| (x - cx).abs().max((y - cy).abs()) < within) {
+            return true;
         }
-        if matches!(self.m.layout, Layout::Sphere(Projection::Lambert, _)) && self.m.domain().is_spherical() {
+        if matches!(self.m.layout, Layout::Sphere(p, _) if p.row().flat_at_far_pole) && self.m.domain().is_spherical() {
             let anti = [-self.centre[0], -self.centre[1], -self.centre[2]];
             if a.is_finite() && chord(anti, unit(a, b)) < within.sqrt() {
                 return true;

@@ -149,7 +149,7 @@ enum Jac {
     /// The opposite pole of a whole-sphere layout, approached along the meridian whose rim
     /// point has the disc -> square stage's images `jm_t` (of the rim tangent, increasing
     /// longitude) and `jm_rho` (of the outward radius); `dr` = r'(pi).
-    FarPole { jm_t: [f64; 2], jm_rho: [f64; 2], dr: f64, lambert: bool },
+    FarPole { jm_t: [f64; 2], jm_rho: [f64; 2], dr: f64, equal_area: bool },
     /// Within [`CORNER_GUARD`] of a singular corner of squircle, elliptical or conformal.
     Corner,
     Nan,
@@ -163,8 +163,7 @@ const CORNER_GUARD: f64 = 1e-12;
 
 fn near_corner(m: Method, u: f64, v: f64) -> bool {
     const C: f64 = core::f64::consts::FRAC_1_SQRT_2;
-    matches!(m, Method::Squircle | Method::Elliptical | Method::Conformal)
-        && (u.abs() - C).hypot(v.abs() - C) < CORNER_GUARD
+    m.row().singular_corners && (u.abs() - C).hypot(v.abs() - C) < CORNER_GUARD
 }
 
 const NAN_COLS: ([f64; 2], [f64; 2]) = ([f64::NAN, f64::NAN], [f64::NAN, f64::NAN]);
@@ -218,11 +217,11 @@ impl Mapping {
             }
             Jac::Nan => Tissot::nan(),
             Jac::Corner => Tissot::from_columns([f64::INFINITY; 2], [f64::INFINITY; 2], 1.0),
-            Jac::FarPole { jm_t, jm_rho, dr, lambert } => {
+            Jac::FarPole { jm_t, jm_rho, dr, equal_area } => {
                 let (inf, nan) = (f64::INFINITY, f64::NAN);
                 let det = (jm_t[0] * jm_rho[1] - jm_t[1] * jm_rho[0]).abs();
                 let t_len = jm_t[0].hypot(jm_t[1]);
-                let s = if lambert { det / 4.0 } else { inf };
+                let s = if equal_area { det / 4.0 } else { inf };
                 let mut t = Tissot {
                     h: dr * jm_rho[0].hypot(jm_rho[1]),
                     k: inf,
@@ -239,7 +238,7 @@ impl Mapping {
                     t.b = nan;
                     t.theta_prime = nan;
                     // the same in every direction only where det J_m is constant on the rim
-                    let constant = lambert && matches!(self.layout, Layout::Sphere(_, None | Some(Method::Shirley)));
+                    let constant = equal_area && self.layout.method().is_none_or(|m| m.row().equal_area);
                     if !constant {
                         t.s = nan;
                         t.d_a = nan;
@@ -328,13 +327,11 @@ impl Mapping {
             Mapping { layout, aspect: Aspect::North }.forward(lon, lat)
         };
         let corner = match self.layout {
-            Layout::Hemisphere(p, Some(m)) | Layout::Sphere(p, Some(m))
-                if matches!(m, Method::Squircle | Method::Elliptical | Method::Conformal) =>
-            {
+            Layout::Hemisphere(p, Some(m)) | Layout::Sphere(p, Some(m)) if m.row().singular_corners => {
                 let (u, v) = disc_point(p, matches!(self.layout, Layout::Sphere(..)), lon, lat);
                 near_corner(m, u, v)
             }
-            Layout::Quincuncial(p, m) if matches!(m, Method::Squircle | Method::Elliptical | Method::Conformal) => {
+            Layout::Quincuncial(p, m) if m.row().singular_corners => {
                 let (u, v) = disc_point(p, false, lon + core::f64::consts::FRAC_PI_4, lat.abs());
                 near_corner(m, u, v)
             }
@@ -426,7 +423,7 @@ fn far_pole(proj: Projection, method: Option<Method>, lon: f64) -> Jac {
     if !jm_t.iter().chain(jm_rho.iter()).all(|x| x.is_finite()) {
         return Jac::Nan;
     }
-    Jac::FarPole { jm_t, jm_rho, dr, lambert: proj == Projection::Lambert }
+    Jac::FarPole { jm_t, jm_rho, dr, equal_area: proj.row().equal_area }
 }
 
 /// Points closer than this (radians) to the centre of an oblique map, or to its antipode, are

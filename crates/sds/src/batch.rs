@@ -372,7 +372,8 @@ where
 /// `$body` with `$f` bound to the branch-free main pass of `disc/METHOD` ([`run2_two_pass`]) in
 /// the direction named, for the methods that have one (a function item or closure, so that it
 /// inlines into the loop): the value, NaN outside the domain, and whether the point needs the
-/// generic [`disc_forward`] / [`disc_inverse`]; `$other` for the methods without one.
+/// generic [`disc_forward`] / [`disc_inverse`]; `$other` for the methods without one (any
+/// method not listed).
 macro_rules! with_disc_fast {
     (forward $m:expr, $f:ident => $body:expr; else $other:expr) => {
         match $m {
@@ -380,7 +381,8 @@ macro_rules! with_disc_fast {
             Method::Squircle => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::squircle_disc_to_square(p, q)); $body }
             Method::Elliptical => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::elliptical_disc_to_square(p, q)); $body }
             Method::Conformal => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::conformal_disc_to_square(p, q)); $body }
-            Method::Stretch => $other,
+            #[allow(unreachable_patterns)]
+            _ => $other,
         }
     };
     (inverse $m:expr, $f:ident => $body:expr; else $other:expr) => {
@@ -389,7 +391,8 @@ macro_rules! with_disc_fast {
             Method::Squircle => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::squircle_square_to_disc(p, q)); $body }
             Method::Elliptical => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::elliptical_square_to_disc(p, q)); $body }
             Method::Conformal => { let $f = $crate::batch::hemi::inlined2(#[inline(always)] |p: f64, q: f64| $crate::batch::special::conformal_square_to_disc(p, q)); $body }
-            Method::Stretch => $other,
+            #[allow(unreachable_patterns)]
+            _ => $other,
         }
     };
 }
@@ -398,9 +401,10 @@ macro_rules! with_disc_fast {
 /// `$t` to its colatitude theta(r), clamped to [0, pi/2]: operation for operation
 /// `Projection::hemisphere_radius` and `hemisphere_colatitude` on [`Fast`] (their `scale(c)` a
 /// product by c; fastmath's atan x is atan2(x, 1), asin x is atan2(x, sqrt((1 - x)(1 + x))),
-/// tan x is sin x / cos x), with the branch-free elementary functions of [`fastmath`].
+/// tan x is sin x / cos x), with the branch-free elementary functions of [`fastmath`]; `$other`
+/// for a projection without them (any projection not listed).
 macro_rules! with_hemisphere {
-    ($p:expr, $r:ident, $t:ident => $body:expr) => {{
+    ($p:expr, $r:ident, $t:ident => $body:expr; else $other:expr) => {{
         use core::f64::consts::{FRAC_PI_2, PI, SQRT_2};
         use $crate::batch::hemi::{atan, atan2, inlined, sin, tan, upto};
         match $p {
@@ -440,6 +444,9 @@ macro_rules! with_hemisphere {
                 let $t = inlined(#[inline(always)] |r: f64| upto(r * FRAC_PI_2));
                 $body
             }
+            // a projection without a fast kernel runs the generic code
+            #[allow(unreachable_patterns)]
+            _ => $other,
         }
     }};
 }
@@ -496,7 +503,8 @@ mod quincuncial;
 mod sphere;
 
 /// `$body` with `$k` bound to the method `$m` as a constant, one copy per method: the loop inside
-/// then has no dispatch left, and the small methods' loops become straight-line code.
+/// then has no dispatch left, and the small methods' loops become straight-line code. A method
+/// not listed gets the one copy with the method as a variable.
 macro_rules! per_method {
     ($m:expr, $k:ident => $body:expr) => {
         match $m {
@@ -505,6 +513,9 @@ macro_rules! per_method {
             Method::Squircle => { const $k: Method = Method::Squircle; $body }
             Method::Elliptical => { const $k: Method = Method::Elliptical; $body }
             Method::Conformal => { const $k: Method = Method::Conformal; $body }
+            // a method without its own copy: the dispatch stays in the loop
+            #[allow(unreachable_patterns, non_snake_case)]
+            $k => $body,
         }
     };
 }

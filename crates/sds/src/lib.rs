@@ -16,6 +16,7 @@
 
 pub mod analysis;
 pub mod batch;
+pub mod catalogue;
 pub mod disc_square;
 pub mod domain;
 pub mod eft;

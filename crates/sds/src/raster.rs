@@ -165,23 +165,12 @@ impl Space {
     }
 
     /// The map x coordinates where the row at map y crosses a line on which the chain's
-    /// derivatives jump (a kink): the quincuncial equator |x| + |y| = 1 and the axes (the
-    /// images of a hemisphere square's diagonals), a square's diagonals |x| = |y| (the
-    /// disc-square methods' seams). Interpolation never spans them. Returns how many of `out`.
+    /// derivatives jump (a kink), as the catalogue has them ([`Mapping::kinks_on_row`]: the
+    /// quincuncial equator, a piecewise method's diagonals). Interpolation never spans them.
+    /// Returns how many of `out`.
     fn kinks_on_row(&self, y: f64, out: &mut [f64; 3]) -> usize {
         match self {
-            Space::Map(m) => match m.layout {
-                Layout::Quincuncial(..) => {
-                    let e = 1.0 - y.abs();
-                    *out = [-e, 0.0, e];
-                    3
-                }
-                Layout::DiscSquare(_) | Layout::Hemisphere(_, Some(_)) | Layout::Sphere(_, Some(_)) => {
-                    *out = [-y.abs(), y.abs(), y.abs()];
-                    2
-                }
-                _ => 0,
-            },
+            Space::Map(m) => m.kinks_on_row(y, out),
             _ => 0,
         }
     }

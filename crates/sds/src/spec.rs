@@ -11,14 +11,16 @@
 //! options     ,beta=B  ,center=north|south  ,lat0=LAT,lon0=LON (degrees)
 //! ```
 //!
-//! [`parse`] is the registry: it is the only place that knows these names.
+//! The names and forms come from the catalogue ([`crate::catalogue`]): [`parse`] reads a spec
+//! by its rows and [`list_mappings`] lists what they allow.
 
 use core::fmt;
 
+use crate::catalogue::{FamilyRow, Part, FAMILIES, PROJECTIONS};
 use crate::disc_square::Method;
 use crate::layout::aspect::{Aspect, Rotation};
 use crate::mapping::{Layout, Mapping};
-use crate::sphere_disc::{Projection, DEFAULT_BETA};
+use crate::sphere_disc::Projection;
 
 /// Why a spec string was refused; the message is a sentence that lists what is valid.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -32,9 +34,32 @@ impl fmt::Display for SpecError {
 
 impl std::error::Error for SpecError {}
 
-const FORMS: &str = "disc/METHOD, hemisphere/PROJECTION[/METHOD], sphere/PROJECTION[/METHOD], \
-pole-at-border/PROJECTION/METHOD, quincuncial/PROJECTION/METHOD, with options \
-,beta=B ,center=north|south ,lat0=LAT,lon0=LON";
+/// The spec forms, from the family rows, and the options.
+fn forms() -> String {
+    let mut forms: Vec<String> = FAMILIES.iter().map(|f| f.form.to_string()).collect();
+    for f in FAMILIES.iter().filter(|f| f.alias.is_some()) {
+        forms.push(format!("{}/PROJECTION/METHOD", f.alias.unwrap_or_default()));
+    }
+    format!("{}, with options {}", forms.join(", "), options().iter().map(|o| format!(",{o}")).collect::<Vec<_>>().join(" "))
+}
+
+/// The options of the grammar, as `sds list --help` and the messages show them.
+fn options() -> Vec<String> {
+    let mut out: Vec<String> = PROJECTIONS
+        .iter()
+        .filter_map(|p| p.parameter)
+        .map(|p| format!("{}=B", p.name))
+        .collect();
+    out.extend(["center=north|south".to_string(), "lat0=LAT,lon0=LON".to_string()]);
+    out
+}
+
+/// The option keys, for messages.
+fn option_keys() -> String {
+    let mut keys: Vec<&str> = PROJECTIONS.iter().filter_map(|p| p.parameter).map(|p| p.name).collect();
+    keys.extend(["center", "lat0", "lon0"]);
+    keys.join(", ")
+}
 
 fn methods() -> String {
     Method::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")
@@ -77,34 +102,18 @@ pub fn parse(spec: &str) -> Result<Mapping, SpecError> {
     let mut parts = lowered.split(',');
     let path = parts.next().unwrap_or("").trim();
     let names: Vec<&str> = path.split('/').map(str::trim).collect();
-    let layout = match names.as_slice() {
-        ["disc", m] => Layout::DiscSquare(method(m, spec)?),
-        ["hemisphere", p] => Layout::Hemisphere(projection(p, spec)?, None),
-        ["hemisphere", p, m] => Layout::Hemisphere(projection(p, spec)?, Some(method(m, spec)?)),
-        ["sphere", p] => Layout::Sphere(projection(p, spec)?, None),
-        ["sphere" | "pole-at-border", p, m] => {
-            Layout::Sphere(projection(p, spec)?, Some(method(m, spec)?))
-        }
-        ["quincuncial", p, m] => Layout::Quincuncial(projection(p, spec)?, method(m, spec)?),
-        ["quincuncial", _] | ["pole-at-border", _] => {
-            return err(format!(
-                "'{spec}' needs a disc/square method: add /METHOD, one of {}",
-                methods()
-            ))
-        }
-        _ => return err(format!("'{spec}' is not a mapping spec: valid forms are {FORMS}")),
-    };
-    let (mut beta, mut center, mut lat0, mut lon0) = (None, None, None, None);
+    let layout = layout(&names, spec)?;
+    let (mut parameter, mut center, mut lat0, mut lon0) = (None, None, None, None);
     for opt in parts {
         let opt = opt.trim();
         let Some((key, value)) = opt.split_once('=') else {
             return err(format!(
-                "option '{opt}' in '{spec}' is not KEY=VALUE: valid options are beta, center, lat0, lon0"
+                "option '{opt}' in '{spec}' is not KEY=VALUE: valid options are {}",
+                option_keys()
             ));
         };
         let (key, value) = (key.trim(), value.trim());
         match key {
-            "beta" => beta = Some(number(key, value, spec)?),
             "center" | "centre" => match value {
                 "north" => center = Some(false),
                 "south" => center = Some(true),
@@ -112,35 +121,66 @@ pub fn parse(spec: &str) -> Result<Mapping, SpecError> {
             },
             "lat0" => lat0 = Some(number(key, value, spec)?),
             "lon0" => lon0 = Some(number(key, value, spec)?),
+            _ if PROJECTIONS.iter().any(|p| p.parameter.is_some_and(|q| q.name == key)) => {
+                parameter = Some((key.to_string(), number(key, value, spec)?))
+            }
             _ => {
                 return err(format!(
-                    "unknown option '{key}' in '{spec}': valid options are beta, center, lat0, lon0"
+                    "unknown option '{key}' in '{spec}': valid options are {}",
+                    option_keys()
                 ))
             }
         }
     }
-    let layout = apply_beta(layout, beta, spec)?;
+    let layout = apply_parameter(layout, parameter, spec)?;
     check_whole_sphere(layout, spec)?;
     let aspect = aspect(layout, center, lat0, lon0, spec)?;
     Ok(Mapping { layout, aspect })
 }
 
-fn apply_beta(layout: Layout, beta: Option<f64>, spec: &str) -> Result<Layout, SpecError> {
-    let Some(b) = beta else { return Ok(layout) };
-    if !(0.0..=1.0).contains(&b) {
-        return err(format!("beta={b} in '{spec}' is outside [0, 1]"));
-    }
-    let set = |p: Projection| match p {
-        Projection::Mixture { .. } => Ok(Projection::Mixture { beta: b }),
-        _ => err(format!("option beta in '{spec}' applies only to the mixture projection")),
-    };
-    Ok(match layout {
-        Layout::Hemisphere(p, m) => Layout::Hemisphere(set(p)?, m),
-        Layout::Sphere(p, m) => Layout::Sphere(set(p)?, m),
-        Layout::Quincuncial(p, m) => Layout::Quincuncial(set(p)?, m),
-        Layout::DiscSquare(_) => {
-            return err(format!("option beta in '{spec}' applies only to the mixture projection"))
+/// The layout named by a spec's path `FAMILY[/PROJECTION][/METHOD]`, by the family rows.
+fn layout(names: &[&str], spec: &str) -> Result<Layout, SpecError> {
+    let not_a_spec = || SpecError(format!("'{spec}' is not a mapping spec: valid forms are {}", forms()));
+    let Some((&head, rest)) = names.split_first() else { return Err(not_a_spec()) };
+    let Some(family) = FamilyRow::find(head) else { return Err(not_a_spec()) };
+    // The alias (pole-at-border) requires the METHOD part.
+    let method_part = if family.name != head { Part::Required } else { family.method };
+    let takes_projection = family.projection != Part::No;
+    let (p, m) = match (takes_projection, rest) {
+        (false, [m]) => (None, Some(method(m, spec)?)),
+        (true, [p]) if method_part != Part::Required => (Some(projection(p, spec)?), None),
+        (true, [p, m]) if method_part != Part::No => (Some(projection(p, spec)?), Some(method(m, spec)?)),
+        (true, [p]) => {
+            projection(p, spec)?;
+            return err(format!("'{spec}' needs a disc/square method: add /METHOD, one of {}", methods()));
         }
+        _ => return Err(not_a_spec()),
+    };
+    family.layout(p, m).ok_or_else(not_a_spec)
+}
+
+/// Set the projection's parameter (`beta=B` of the mixture) from the option, checked against its row.
+fn apply_parameter(layout: Layout, parameter: Option<(String, f64)>, spec: &str) -> Result<Layout, SpecError> {
+    let Some((key, b)) = parameter else { return Ok(layout) };
+    let not_here = || {
+        let owners: Vec<&str> = PROJECTIONS
+            .iter()
+            .filter(|p| p.parameter.is_some_and(|q| q.name == key))
+            .map(|p| p.name)
+            .collect();
+        SpecError(format!("option {key} in '{spec}' applies only to the {} projection", owners.join(", ")))
+    };
+    let Some(p) = layout.projection() else { return Err(not_here()) };
+    let Some(row) = p.row().parameter.filter(|q| q.name == key) else { return Err(not_here()) };
+    if !(row.min..=row.max).contains(&b) {
+        return err(format!("{key}={b} in '{spec}' is outside [{}, {}]", row.min, row.max));
+    }
+    let p = p.with_parameter(b).ok_or_else(not_here)?;
+    Ok(match layout {
+        Layout::Hemisphere(_, m) => Layout::Hemisphere(p, m),
+        Layout::Sphere(_, m) => Layout::Sphere(p, m),
+        Layout::Quincuncial(_, m) => Layout::Quincuncial(p, m),
+        Layout::DiscSquare(_) => return Err(not_here()),
     })
 }
 
@@ -149,9 +189,9 @@ fn check_whole_sphere(layout: Layout, spec: &str) -> Result<(), SpecError> {
         if !p.takes_whole_sphere() {
             return err(format!(
                 "the {} projection cannot map the whole sphere into a disc ('{spec}'): use \
-                 hemisphere/{0} or quincuncial/{0}/METHOD, or one of lambert, harmonic-mean, \
-                 equidistant for sphere/",
-                p.name()
+                 hemisphere/{0} or quincuncial/{0}/METHOD, or one of {} for sphere/",
+                p.name(),
+                PROJECTIONS.iter().filter(|r| r.whole_sphere).map(|r| r.name).collect::<Vec<_>>().join(", ")
             ));
         }
     }
@@ -189,19 +229,18 @@ fn aspect(
 impl Mapping {
     /// The canonical spec string (options that differ from the defaults, in a fixed order).
     pub fn spec(&self) -> String {
-        let pm = |p: Projection, m: Option<Method>| match m {
-            Some(m) => format!("{}/{}", p.name(), m.name()),
-            None => p.name().to_string(),
-        };
-        let (mut s, p) = match self.layout {
-            Layout::DiscSquare(m) => (format!("disc/{}", m.name()), None),
-            Layout::Hemisphere(p, m) => (format!("hemisphere/{}", pm(p, m)), Some(p)),
-            Layout::Sphere(p, m) => (format!("sphere/{}", pm(p, m)), Some(p)),
-            Layout::Quincuncial(p, m) => (format!("quincuncial/{}", pm(p, Some(m))), Some(p)),
-        };
-        if let Some(Projection::Mixture { beta }) = p {
-            if beta != DEFAULT_BETA {
-                s += &format!(",beta={beta}");
+        let mut s = self.layout.family().name.to_string();
+        if let Some(p) = self.layout.projection() {
+            s = s + "/" + p.name();
+        }
+        if let Some(m) = self.layout.method() {
+            s = s + "/" + m.name();
+        }
+        if let Some(p) = self.layout.projection() {
+            if let (Some(row), Some(value)) = (p.row().parameter, p.parameter()) {
+                if value != row.default {
+                    s += &format!(",{}={value}", row.name);
+                }
             }
         }
         match self.aspect {
@@ -214,49 +253,22 @@ impl Mapping {
 
     /// A one-line description.
     pub fn describe(&self) -> String {
-        let (what, p, m) = match self.layout {
-            Layout::DiscSquare(m) => ("disc <-> square", None, Some(m)),
-            Layout::Hemisphere(p, None) => ("hemisphere <-> disc", Some(p), None),
-            Layout::Hemisphere(p, m) => ("hemisphere <-> square", Some(p), m),
-            Layout::Sphere(p, None) => ("sphere <-> disc", Some(p), None),
-            Layout::Sphere(p, m) => ("sphere <-> square, pole-at-border", Some(p), m),
-            Layout::Quincuncial(p, m) => ("sphere <-> square, quincuncial", Some(p), Some(m)),
-        };
-        let mut parts = vec![what.to_string()];
-        if let Some(p) = p {
+        let (without, with) = self.layout.family().description;
+        let mut parts = vec![if self.layout.method().is_some() { with } else { without }.to_string()];
+        if let Some(p) = self.layout.projection() {
             parts.push(p.describe().to_string());
         }
-        if let Some(m) = m {
+        if let Some(m) = self.layout.method() {
             parts.push(m.describe().to_string());
         }
         parts.join(": ")
     }
 }
 
-/// Every canonical spec (default options), in a stable order.
+/// Every canonical spec (default options), in a stable order: family by family, as the
+/// catalogue's rows allow.
 pub fn list_mappings() -> Vec<String> {
-    let mut out = Vec::new();
-    for m in Method::ALL {
-        out.push(format!("disc/{}", m.name()));
-    }
-    for p in Projection::ALL {
-        out.push(format!("hemisphere/{}", p.name()));
-        for m in Method::ALL {
-            out.push(format!("hemisphere/{}/{}", p.name(), m.name()));
-        }
-    }
-    for p in Projection::ALL.into_iter().filter(|p| p.takes_whole_sphere()) {
-        out.push(format!("sphere/{}", p.name()));
-        for m in Method::ALL {
-            out.push(format!("sphere/{}/{}", p.name(), m.name()));
-        }
-    }
-    for p in Projection::ALL {
-        for m in Method::ALL {
-            out.push(format!("quincuncial/{}/{}", p.name(), m.name()));
-        }
-    }
-    out
+    FAMILIES.iter().flat_map(FamilyRow::canonical_specs).collect()
 }
 
 #[cfg(test)]
@@ -266,7 +278,12 @@ mod tests {
     #[test]
     fn every_listed_spec_parses_back_to_itself() {
         let all = list_mappings();
-        assert_eq!(all.len(), 5 + 5 * 6 + 3 * 6 + 25);
+        // Counted from the rows: disc/M, hemisphere/P[/M], sphere/P[/M] for the whole-sphere
+        // projections, quincuncial/P/M.
+        let (m, p) = (crate::catalogue::METHODS.len(), PROJECTIONS.len());
+        let whole = PROJECTIONS.iter().filter(|r| r.whole_sphere).count();
+        assert_eq!(all.len(), m + p * (m + 1) + whole * (m + 1) + p * m);
+        assert_eq!(all.len(), 78, "the paper's 78 canonical specs");
         for s in all {
             assert_eq!(parse(&s).unwrap().spec(), s);
         }

@@ -33,23 +33,9 @@ use sds::domain::{clamp_disc, in_disc, in_square};
 use sds::layout::aspect::Aspect;
 use sds::{Domain, Layout, Mapping, Method};
 
-/// Options beyond the defaults (the same list as tests/conftest.py, plus a few more).
-const OPTION_SPECS: &[&str] = &[
-    "hemisphere/mixture,beta=0",
-    "hemisphere/mixture,beta=1",
-    "quincuncial/mixture/squircle,beta=0.7",
-    "hemisphere/lambert,center=south",
-    "sphere/equidistant/squircle,center=south",
-    "quincuncial/stereographic/conformal,center=south",
-    "quincuncial/lambert/shirley,lat0=48.2,lon0=16.4",
-    "hemisphere/stereographic,lat0=-33.9,lon0=151.2",
-    "sphere/lambert,lat0=0,lon0=-90",
-    "hemisphere/equidistant,lat0=-90",
-    "sphere/harmonic-mean/elliptical,lat0=-90,lon0=180",
-    "hemisphere/lambert/squircle,lat0=0,lon0=0",
-    "quincuncial/equidistant/stretch,lat0=30,lon0=-1e300",
-    "hemisphere/mixture/elliptical,beta=0.25,center=south",
-];
+/// Options beyond the defaults: the catalogue's list (also that of the fuzz targets and the
+/// Python tests).
+use sds::catalogue::OPTION_SPECS;
 
 const TOL: f64 = 1e-12;
 
@@ -89,13 +75,12 @@ impl Case {
 
     /// Whole-sphere Lambert: the opposite pole is spread over the rim, where dr/dtheta = 0.
     fn lambert_whole(&self) -> bool {
-        matches!(self.m.layout, Layout::Sphere(sds::Projection::Lambert, _))
+        matches!(self.m.layout, Layout::Sphere(p, _) if p.row().flat_at_far_pole)
     }
 
     /// Does the square side have the square-root singular corners?
     fn singular_corners(&self) -> bool {
-        self.m.codomain() == Domain::Square
-            && matches!(self.method, Some(Method::Squircle | Method::Elliptical | Method::Conformal))
+        !self.m.singular_map_points().is_empty()
     }
 
     /// Is a sphere point in the (closed) domain? `None`: within rounding of an oblique rim.
@@ -188,7 +173,7 @@ impl Case {
     /// - next to a square-root singular corner (within 1e-3 on the map), 1e-7 (measured: see
     ///   docs/errors.md).
     fn tol_from_domain(&self, a: f64, b: f64, x: f64, y: f64) -> f64 {
-        if self.singular_corners() && near_corner(self.quincuncial(), x, y, 1e-3) {
+        if self.singular_corners() && near_corner(self, x, y, 1e-3) {
             return CORNER_TOL_FROM_DOMAIN;
         }
         if self.lambert_whole() {
@@ -207,7 +192,7 @@ impl Case {
     /// radius exceeds 1 - 1e-6 (see [`Self::tol_from_domain`]); further in, whole-sphere
     /// Lambert's conditioning 2 dr / sqrt(1 - r^2) with dr = 2e-15.
     fn tol_from_map(&self, x: f64, y: f64) -> f64 {
-        if self.singular_corners() && near_corner(self.quincuncial(), x, y, 1e-3) {
+        if self.singular_corners() && near_corner(self, x, y, 1e-3) {
             return 1e-7;
         }
         if self.lambert_whole() {
@@ -232,11 +217,15 @@ impl Case {
 /// The from-domain round-trip bound next to a singular corner (see `tol_from_domain`).
 const CORNER_TOL_FROM_DOMAIN: f64 = 1e-7;
 
-fn near_corner(quincuncial: bool, x: f64, y: f64, within: f64) -> bool {
-    corner_points(quincuncial).into_iter().any(|(cx, cy)| (x - cx).abs().max((y - cy).abs()) < within)
+/// Is map point (x, y) within `within` (max-norm) of one of the map's singular points (the
+/// catalogue's [`Mapping::singular_map_points`])?
+fn near_corner(case: &Case, x: f64, y: f64, within: f64) -> bool {
+    case.m.singular_map_points().into_iter().any(|(cx, cy)| (x - cx).abs().max((y - cy).abs()) < within)
 }
 
-/// Where the square-root singular corners of squircle, elliptical and conformal lie on the map.
+/// Points of the square where some layout puts a method's corners (the point generator aims
+/// next to them): the square's corners, or in the quincuncial layout the inner diamond's corners
+/// and the edge midpoints.
 fn corner_points(quincuncial: bool) -> Vec<(f64, f64)> {
     let mut pts = Vec::new();
     for sx in [-1.0, 1.0] {
@@ -612,7 +601,7 @@ fn check_f32(case: &Case, a: f32, b: f32, from_map: bool) -> Result<(), String> 
 /// argument with f32's rounding gives 1e-6 / c next to Lambert's opposite pole (at most
 /// sqrt(8 * 2^-23) = 1e-3 on the rim) and 3e-3 within 3e-2 of the square-root corners.
 fn f32_tol_from_domain(case: &Case, a: f64, b: f64, x: f64, y: f64) -> f64 {
-    if case.singular_corners() && near_corner(case.quincuncial(), x, y, 3e-2) {
+    if case.singular_corners() && near_corner(case, x, y, 3e-2) {
         return 3e-3;
     }
     if case.lambert_whole() {
@@ -622,12 +611,8 @@ fn f32_tol_from_domain(case: &Case, a: f64, b: f64, x: f64, y: f64) -> f64 {
 }
 
 fn f32_tol_from_map(case: &Case, x: f64, y: f64) -> f64 {
-    if case.singular_corners() {
-        for (cx, cy) in corner_points(case.quincuncial()) {
-            if (x - cx).abs().max((y - cy).abs()) < 3e-2 {
-                return 3e-3;
-            }
-        }
+    if near_corner(case, x, y, 3e-2) {
+        return 3e-3;
     }
     if case.lambert_whole() {
         let (u, v) = match case.method {

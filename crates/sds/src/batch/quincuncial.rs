@@ -73,7 +73,7 @@ pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
         } else {
             run2_two_pass(a, b, oa, ob, #[inline(always)] |p, q| forward_point::<false>(p, q, &radius, &to_square), slow)
         }
-    }; else return None)))
+    }; else return None); else return None))
 }
 
 /// Inverse on f64 slices, where specialised; `None` otherwise.
@@ -92,7 +92,7 @@ pub(super) fn inverse_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
         } else {
             run2_two_pass(a, b, oa, ob, #[inline(always)] |x, y| inverse_point::<false>(x, y, &colat, &to_disc), slow)
         }
-    }; else return None)))
+    }; else return None); else return None))
 }
 
 /// Clamp to [-1, 1] by selects, NaN kept (`clamp_square`).

@@ -87,7 +87,7 @@ pub(super) fn forward_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
         Layout::Sphere(Projection::Lambert, None) => forward_with::<false>(m, a, b, oa, ob, degrees, #[inline(always)] |t| sin(t * 0.5)),
         Layout::Sphere(Projection::HarmonicMean, None) => forward_with::<false>(m, a, b, oa, ob, degrees, #[inline(always)] |t| tan(t * 0.25)),
         Layout::Sphere(Projection::Equidistant, None) => forward_with::<false>(m, a, b, oa, ob, degrees, #[inline(always)] |t| t * (1.0 / PI)),
-        Layout::Hemisphere(p, None) => with_hemisphere!(p, radius, _colat => forward_with::<true>(m, a, b, oa, ob, degrees, radius)),
+        Layout::Hemisphere(p, None) => with_hemisphere!(p, radius, _colat => forward_with::<true>(m, a, b, oa, ob, degrees, radius); else return None),
         _ => return None,
     };
     Some(done)
@@ -113,7 +113,7 @@ pub(super) fn inverse_f64(m: &Mapping, a: &[f64], b: &[f64], oa: &mut [f64], ob:
         Layout::Sphere(Projection::HarmonicMean, None) => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| upto(atan(r) * 4.0, PI)),
         Layout::Sphere(Projection::Equidistant, None) => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] |_, _, _, r| upto(r * PI, PI)),
         Layout::Hemisphere(p, None) => {
-            with_hemisphere!(p, _radius, colat => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] move |_, _, _, r| colat(r)))
+            with_hemisphere!(p, _radius, colat => inverse_with(m, a, b, oa, ob, degrees, #[inline(always)] move |_, _, _, r| colat(r)); else return None)
         }
         _ => return None,
     };

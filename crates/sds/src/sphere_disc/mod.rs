@@ -16,76 +16,200 @@ pub mod stereographic;
 
 use core::f64::consts::{FRAC_PI_2, PI, SQRT_2};
 
+use crate::disc_square::Method;
 use crate::real::Real;
+
+/// A sphere <-> disc projection. Its facts are its row in [`PROJECTIONS`]; its formulas are in
+/// its file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    Lambert,
+    Stereographic,
+    HarmonicMean,
+    /// 0 <= beta <= 1 ([`PROJECTIONS`]' parameter row).
+    Mixture { beta: f64 },
+    Equidistant,
+}
+
+/// A projection's numeric option (`,NAME=VALUE` in a spec).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameter {
+    pub name: &'static str,
+    pub default: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// One sphere <-> disc projection's catalogue row: what everything outside its file asks about it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProjectionRow {
+    /// The projection, its parameter (if any) at the default.
+    pub projection: Projection,
+    /// The spec name (`hemisphere/NAME`).
+    pub name: &'static str,
+    /// The projection's title, for figures and tables.
+    pub title: &'static str,
+    /// A one-line description for `sds list`.
+    pub description: &'static str,
+    /// The section of Lambers 2016 that describes it.
+    pub section: &'static str,
+    pub equal_area: bool,
+    pub conformal: bool,
+    /// Can it map the whole sphere into the disc (`sphere/NAME`)? Stereographic and mixture send
+    /// the opposite pole to infinity.
+    pub whole_sphere: bool,
+    /// The radius factor that makes one hemisphere fill the disc (the paper's section 3).
+    pub hemisphere_scale: f64,
+    /// Whole sphere: r'(pi) = 0, so the opposite pole is spread over the rim and the inverse next
+    /// to the rim is ill-conditioned (a disc point one ulp from the rim stands for a band about
+    /// 3e-8 rad wide).
+    pub flat_at_far_pole: bool,
+    /// The disc -> square method the paper's Table 3 pairs it with in the quincuncial layout.
+    pub table3_method: Method,
+    pub parameter: Option<Parameter>,
+}
 
 /// The default beta of the mixture projection (the paper's choice, its Figure 7).
 pub const DEFAULT_BETA: f64 = 0.4;
 
-/// A sphere <-> disc projection.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Projection {
-    /// Lambert azimuthal equal-area (section 3.1).
-    Lambert,
-    /// Stereographic, conformal; hemisphere only (section 3.2).
-    Stereographic,
-    /// Breusing harmonic mean of Lambert and stereographic (section 3.3).
-    HarmonicMean,
-    /// Fong's mixture of Lambert and stereographic, 0 <= beta <= 1; hemisphere only (section 3.4).
-    Mixture { beta: f64 },
-    /// Azimuthal equidistant (section 3.5).
-    Equidistant,
-}
+/// The catalogue of sphere <-> disc projections, in the paper's order (also that of
+/// [`Projection::ALL`]).
+pub const PROJECTIONS: [ProjectionRow; 5] = [
+    ProjectionRow {
+        projection: Projection::Lambert,
+        name: "lambert",
+        title: "Equal-area, Lambert azimuthal",
+        description: "Lambert azimuthal equal-area (sec. 3.1)",
+        section: "3.1",
+        equal_area: true,
+        conformal: false,
+        whole_sphere: true,
+        hemisphere_scale: SQRT_2,
+        flat_at_far_pole: true,
+        table3_method: Method::Shirley,
+        parameter: None,
+    },
+    ProjectionRow {
+        projection: Projection::Stereographic,
+        name: "stereographic",
+        title: "Conformal, stereographic",
+        description: "stereographic, conformal (sec. 3.2)",
+        section: "3.2",
+        equal_area: false,
+        conformal: true,
+        whole_sphere: false,
+        hemisphere_scale: 1.0,
+        flat_at_far_pole: false,
+        table3_method: Method::Conformal,
+        parameter: None,
+    },
+    ProjectionRow {
+        projection: Projection::HarmonicMean,
+        name: "harmonic-mean",
+        title: "Harmonic mean, Breusing",
+        description: "Breusing harmonic mean (sec. 3.3)",
+        section: "3.3",
+        equal_area: false,
+        conformal: false,
+        whole_sphere: true,
+        hemisphere_scale: 1.0 + SQRT_2, // = 1/(sqrt2 - 1)
+        flat_at_far_pole: false,
+        table3_method: Method::Elliptical,
+        parameter: None,
+    },
+    ProjectionRow {
+        projection: Projection::Mixture { beta: DEFAULT_BETA },
+        name: "mixture",
+        title: "Mixture",
+        description: "Fong's mixture, beta (sec. 3.4)",
+        section: "3.4",
+        equal_area: false,
+        conformal: false,
+        whole_sphere: false,
+        hemisphere_scale: 1.0,
+        flat_at_far_pole: false,
+        table3_method: Method::Squircle,
+        parameter: Some(Parameter { name: "beta", default: DEFAULT_BETA, min: 0.0, max: 1.0 }),
+    },
+    ProjectionRow {
+        projection: Projection::Equidistant,
+        name: "equidistant",
+        title: "Equidistant",
+        description: "azimuthal equidistant (sec. 3.5)",
+        section: "3.5",
+        equal_area: false,
+        conformal: false,
+        whole_sphere: true,
+        hemisphere_scale: 2.0,
+        flat_at_far_pole: false,
+        table3_method: Method::Elliptical,
+        parameter: None,
+    },
+];
 
 impl Projection {
-    /// The five projections, mixture with its default beta.
-    pub const ALL: [Projection; 5] = [
-        Projection::Lambert,
-        Projection::Stereographic,
-        Projection::HarmonicMean,
-        Projection::Mixture { beta: DEFAULT_BETA },
-        Projection::Equidistant,
-    ];
+    /// Every projection (parameters at their defaults), in the catalogue's order.
+    pub const ALL: [Projection; PROJECTIONS.len()] = {
+        let mut all = [Projection::Lambert; PROJECTIONS.len()];
+        let mut i = 0;
+        while i < PROJECTIONS.len() {
+            all[i] = PROJECTIONS[i].projection;
+            i += 1;
+        }
+        all
+    };
+
+    /// The projection's catalogue row.
+    pub fn row(self) -> &'static ProjectionRow {
+        let i = match self {
+            Projection::Lambert => 0,
+            Projection::Stereographic => 1,
+            Projection::HarmonicMean => 2,
+            Projection::Mixture { .. } => 3,
+            Projection::Equidistant => 4,
+        };
+        &PROJECTIONS[i]
+    }
 
     /// The spec name.
     pub fn name(self) -> &'static str {
-        match self {
-            Projection::Lambert => "lambert",
-            Projection::Stereographic => "stereographic",
-            Projection::HarmonicMean => "harmonic-mean",
-            Projection::Mixture { .. } => "mixture",
-            Projection::Equidistant => "equidistant",
-        }
+        self.row().name
     }
 
-    /// The projection of a spec name (mixture with the default beta).
+    /// The projection of a spec name (its parameter at the default).
     pub fn from_name(s: &str) -> Option<Projection> {
-        Projection::ALL.into_iter().find(|p| p.name() == s)
+        PROJECTIONS.iter().find(|r| r.name == s).map(|r| r.projection)
     }
 
     /// A one-line description for `sds list`.
     pub fn describe(self) -> &'static str {
+        self.row().description
+    }
+
+    /// The value of the projection's parameter, if it has one.
+    pub fn parameter(self) -> Option<f64> {
         match self {
-            Projection::Lambert => "Lambert azimuthal equal-area (sec. 3.1)",
-            Projection::Stereographic => "stereographic, conformal (sec. 3.2)",
-            Projection::HarmonicMean => "Breusing harmonic mean (sec. 3.3)",
-            Projection::Mixture { .. } => "Fong's mixture, beta (sec. 3.4)",
-            Projection::Equidistant => "azimuthal equidistant (sec. 3.5)",
+            Projection::Mixture { beta } => Some(beta),
+            _ => None,
+        }
+    }
+
+    /// The projection with its parameter set (None if it has no parameter).
+    pub fn with_parameter(self, value: f64) -> Option<Projection> {
+        match self {
+            Projection::Mixture { .. } => Some(Projection::Mixture { beta: value }),
+            _ => None,
         }
     }
 
     /// Can it map the whole sphere into the disc? (Stereographic and mixture cannot.)
     pub fn takes_whole_sphere(self) -> bool {
-        !matches!(self, Projection::Stereographic | Projection::Mixture { .. })
+        self.row().whole_sphere
     }
 
     /// The radius factor that makes one hemisphere fill the disc (the paper's section 3).
     pub fn hemisphere_scale(self) -> f64 {
-        match self {
-            Projection::Lambert => SQRT_2,
-            Projection::HarmonicMean => 1.0 + SQRT_2, // = 1/(sqrt2 - 1)
-            Projection::Equidistant => 2.0,
-            Projection::Stereographic | Projection::Mixture { .. } => 1.0,
-        }
+        self.row().hemisphere_scale
     }
 
     /// r(theta) of one hemisphere (scaled to fill the disc), 0 <= theta <= pi/2.
@@ -190,4 +314,18 @@ pub fn disc_to_polar<T: Real>(u: T, v: T) -> (T, T) {
     // atan2 gives -pi for (-0, -1)-like directions; the range is (-pi, pi].
     let lon = if lon.value() <= -PI { lon + T::cst(2.0 * PI) } else { lon };
     (r, lon)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_are_found_by_their_projection_and_name() {
+        for r in PROJECTIONS {
+            assert_eq!(r.projection.row(), &r);
+            assert_eq!(Projection::from_name(r.name), Some(r.projection));
+            assert_eq!(r.parameter.is_some(), r.projection.parameter().is_some(), "{}", r.name);
+        }
+    }
 }
