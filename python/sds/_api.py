@@ -188,6 +188,18 @@ class Mapping:
         """Where forward ends (the map): 'disc' or 'square'."""
         return self._m.codomain
 
+    @property
+    def parts(self) -> tuple:
+        """``(family, projection, method)``: the names of the catalogue rows it is made of
+        (``None`` for a part it has not), e.g. ``('quincuncial', 'lambert', 'shirley')``."""
+        return self._m.parts
+
+    @property
+    def singular_points(self) -> list:
+        """The points of the map where it is singular: the square-root corners of a method with
+        ``singular_corners`` (its catalogue row), wherever the layout puts them; ``[]`` if none."""
+        return self._m.singular_points
+
     def describe(self) -> str:
         """A one-line description."""
         return self._m.describe()

@@ -1,4 +1,6 @@
 """Type stubs of the Rust extension (crates/sds-python). Use sds.Mapping, not this."""
+import typing
+
 import numpy as np
 import numpy.typing as npt
 
@@ -12,6 +14,10 @@ class _Mapping:
     def domain(self) -> str: ...
     @property
     def codomain(self) -> str: ...
+    @property
+    def parts(self) -> tuple[str, str | None, str | None]: ...
+    @property
+    def singular_points(self) -> list[tuple[float, float]]: ...
     def describe(self) -> str: ...
     def forward_scalar(self, a: float, b: float, degrees: bool) -> tuple[float, float]: ...
     def inverse_scalar(self, a: float, b: float, degrees: bool) -> tuple[float, float]: ...
@@ -28,6 +34,8 @@ class _Mapping:
         """R of D_A = a b / R: the target's area over the source's (DESIGN.md)."""
 
 def list_mappings() -> list[str]: ...
+def _catalogue() -> dict[str, list[typing.Any]]:
+    """The catalogue rows as dicts: methods, projections, families, option_specs."""
 def format_rows(values: npt.NDArray[np.float64], n_cols: int) -> bytes:
     """Rows of %.17g numbers separated by spaces, one row a line (the CLI's output path)."""
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import _core
 from ._api import Mapping, _run
+from ._catalogue import catalogue
 
 __all__ = ["Tissot", "tissot", "Analysis", "analyze", "map_grid", "TISSOT_FIELDS", "BetaSweep",
            "sweep_beta", "beta_sweep", "DEFAULT_BETAS"]
@@ -181,11 +182,18 @@ class BetaSweep:
                 "rows": self.rows}
 
 
-def sweep_beta(spec: Union[str, Mapping] = "hemisphere/mixture", betas: Optional[Sequence[float]] = None,
+def _beta_projection() -> str:
+    """The projection whose parameter is beta (the catalogue's: the mixture)."""
+    return next(p.name for p in catalogue().projections if p.parameter and p.parameter.name == "beta")
+
+
+def sweep_beta(spec: Union[str, Mapping, None] = None, betas: Optional[Sequence[float]] = None,
                grid: int = 256) -> BetaSweep:
-    """:func:`analyze` of ``spec`` (a mixture mapping) for each beta (default 0, 0.05, ..., 1)."""
-    base = _mapping(spec).spec
-    if "mixture" not in base.split(",")[0].split("/"):
+    """:func:`analyze` of ``spec`` (a mixture mapping; default ``hemisphere/mixture``) for each
+    beta (default 0, 0.05, ..., 1)."""
+    m = _mapping(spec if spec is not None else f"hemisphere/{_beta_projection()}")
+    base = m.spec
+    if m.parts[1] != _beta_projection():
         raise ValueError(f"sweep_beta: {base} is not a mixture mapping; beta is the mixture's parameter")
     betas = DEFAULT_BETAS if betas is None else tuple(float(b) for b in betas)
     if not betas or any(not (0.0 <= b <= 1.0) for b in betas):
@@ -203,6 +211,6 @@ def sweep_beta(spec: Union[str, Mapping] = "hemisphere/mixture", betas: Optional
 
 
 def beta_sweep(betas: Optional[Sequence[float]] = None, grid: int = 256,
-               spec: str = "hemisphere/mixture") -> List[dict]:
+               spec: Optional[str] = None) -> List[dict]:
     """The rows of :func:`sweep_beta` (a list of dicts with ``beta``, ``D_A``, ``D_I``)."""
     return sweep_beta(spec, betas, grid).rows

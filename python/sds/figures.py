@@ -22,6 +22,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from ._api import Mapping
+from ._catalogue import catalogue
 from .analysis import analyze, tissot
 from . import colormaps as cm
 from . import vector as vec
@@ -39,30 +40,20 @@ __all__ = [
     "save_png",
 ]
 
-METHODS = ["stretch", "shirley", "squircle", "elliptical", "conformal"]
-METHOD_NAMES = {
-    "stretch": "Radial stretching (2.1)",
-    "shirley": "Shirley's equal-area (2.2)",
-    "squircle": "Fern\u00e1ndez-Guasti's squircle (2.3)",
-    "elliptical": "Elliptical arc (2.4)",
-    "conformal": "Conformal (2.5)",
-}
-PROJECTIONS = ["lambert", "stereographic", "harmonic-mean", "mixture", "equidistant"]
-PROJECTION_NAMES = {
-    "lambert": "Equal-area, Lambert azimuthal (3.1)",
-    "stereographic": "Conformal, stereographic (3.2)",
-    "harmonic-mean": "Harmonic mean, Breusing (3.3)",
-    "mixture": "Mixture, \u03b2 = 0.4 (3.4)",
-    "equidistant": "Equidistant (3.5)",
-}
-WHOLE_SPHERE = {"lambert", "harmonic-mean", "equidistant"}
-QUINCUNCIAL = [
-    ("lambert", "shirley"),
-    ("stereographic", "conformal"),
-    ("harmonic-mean", "elliptical"),
-    ("mixture", "squircle"),
-    ("equidistant", "elliptical"),
-]
+# Names, titles and the paper's pairings: the core's catalogue (sds.catalogue()), never a list here.
+_CAT = catalogue()
+METHODS = [m.name for m in _CAT.methods]
+METHOD_NAMES = {m.name: m.label for m in _CAT.methods}
+PROJECTIONS = [p.name for p in _CAT.projections]
+PROJECTION_NAMES = {p.name: p.label for p in _CAT.projections}
+WHOLE_SPHERE = {p.name for p in _CAT.projections if p.whole_sphere}
+QUINCUNCIAL = list(_CAT.table3())
+# The equal-area pair of Figures 1 and 4, Peirce's (conformal) pair of Figure 3, the
+# pole-at-border spec of Figure 2, the parametrised projection of Figure 7.
+EQUAL_AREA_PAIR = (_CAT.equal_area().name, _CAT.equal_area().table3_method)
+PEIRCE = f"quincuncial/{_CAT.conformal().name}/{_CAT.conformal().table3_method}"
+FIGURE2 = _CAT.paper_specs["figure2"]
+MIXTURE = _CAT.parametrised().name
 BETAS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
 EARTH_RADIUS_M = 6371000.0
 
@@ -350,7 +341,7 @@ class Context:
 
 def make_figure1(ctx: Context) -> Figure:
     """Figure 1: sphere -> (hemi)sphere/disc -> disc/square -> quincuncial arrangement."""
-    P, M = "lambert", "shirley"
+    P, M = EQUAL_AREA_PAIR
     s = ctx.size
     files = []
     with open(ctx.path("fig1-1-globe.svg"), "w", encoding="utf-8") as f:
@@ -508,7 +499,7 @@ def make_table3(ctx: Context) -> Table:
 
 
 def make_figure2(ctx: Context) -> Figure:
-    spec = "sphere/equidistant/squircle"
+    spec = FIGURE2
     c1 = ctx.raster_map(spec, "fig2-pole-at-border.png")
     c2 = ctx.vector_map(spec, "fig2-pole-at-border-vector.svg")
     return Figure(
@@ -522,7 +513,7 @@ def make_figure2(ctx: Context) -> Figure:
 
 
 def make_figure3(ctx: Context) -> Figure:
-    spec = "quincuncial/stereographic/conformal"
+    spec = PEIRCE
     c1 = ctx.raster_map(spec, "fig3-peirce.png")
     c2 = ctx.vector_map(spec, "fig3-peirce-vector.svg")
     return Figure(
@@ -561,7 +552,7 @@ def make_figure4(ctx: Context) -> Figure:
     drawn from the Blue Marble turned by 45 degrees of longitude. R2's quadrants (after the
     rotation: the four triangles between its diagonals) are tinted; the arrangement is tinted by
     mapping each of its pixels back to the sphere and forward into R2."""
-    P, M = "lambert", "shirley"
+    P, M = EQUAL_AREA_PAIR
     s = 300
     quin = f"quincuncial/{P}/{M}"
     south = f"hemisphere/{P}/{M},center=south"
@@ -641,7 +632,7 @@ def _tile_numpy(img: np.ndarray) -> np.ndarray:
 
 
 def make_figure5(ctx: Context) -> Figure:
-    spec = "quincuncial/stereographic/conformal"
+    spec = PEIRCE
     s = ctx.size
     bg = reproject_world(spec, s)
     pic = vec.draw_map(spec, size=s, data=ctx.world, raster=bg, graticule_step=30, borders=False)
@@ -735,7 +726,7 @@ def _beta_sweep_numbers(betas: Sequence[float], grid: int) -> List[dict]:
         except Exception:
             rows = []
     for b in betas:
-        a = analyze(f"hemisphere/mixture,beta={b:g}", grid=grid)
+        a = analyze(f"hemisphere/{MIXTURE},beta={b:g}", grid=grid)
         rows.append({"beta": b, "D_A": a.summary["D_A"], "D_I": a.summary["D_I"]})
     return rows
 
@@ -777,7 +768,7 @@ def make_figure7(ctx: Context) -> Figure:
     cells, labels = [], []
     da_cells, di_cells = [], []
     for b in BETAS:
-        spec = f"hemisphere/mixture,beta={b:g}"
+        spec = f"hemisphere/{MIXTURE},beta={b:g}"
         a, i = ctx.fields(spec, f"fig7-beta{b:.1f}")
         da_cells.append(a)
         di_cells.append(i)
@@ -806,8 +797,9 @@ def make_figure7(ctx: Context) -> Figure:
 
 
 def make_tissot(ctx: Context) -> Figure:
-    specs = ["hemisphere/stereographic", "sphere/lambert", "quincuncial/lambert/shirley",
-             "quincuncial/stereographic/conformal", "sphere/equidistant/squircle", "quincuncial/mixture/squircle"]
+    ea, conf, mix = _CAT.equal_area(), _CAT.conformal(), _CAT.parametrised()
+    specs = [f"hemisphere/{conf.name}", f"sphere/{ea.name}", f"quincuncial/{ea.name}/{ea.table3_method}",
+             PEIRCE, FIGURE2, f"quincuncial/{mix.name}/{mix.table3_method}"]
     cells = []
     for spec in specs:
         name = f"tissot-{_slug(spec)}.svg"

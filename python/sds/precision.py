@@ -30,6 +30,7 @@ from typing import Dict, List, Optional, Union
 import numpy as np
 
 from ._api import Mapping, list_mappings
+from ._catalogue import catalogue
 from .analysis import beta_sweep  # noqa: F401  (the mixture's beta sweep lives in sds.analysis)
 
 __all__ = ["EARTH_RADIUS_M", "FLOOR_M", "StartResult", "Precision", "precision", "precision_all",
@@ -347,7 +348,9 @@ def _round_trip(m: Mapping, kind: str, start: str, a, b, keep_errors: bool) -> S
 
 
 def _f64_limited(m: Mapping) -> bool:
-    return m.spec.split(",")[0].split("/")[:2] == ["sphere", "lambert"]
+    """A whole-sphere projection whose rim (the opposite pole) is flat: r'(pi) = 0 (the catalogue)."""
+    family, projection, _ = m.parts
+    return family == "sphere" and projection is not None and catalogue().projection(projection).flat_at_far_pole
 
 
 def _from_opposite_pole(m: Mapping, lon, lat) -> np.ndarray:

@@ -29,21 +29,23 @@ __all__ = ["build_paper", "roundtrip_error", "STAT_SPECS", "PRECISION_SPECS"]
 
 EARTH_RADIUS_M = 6371000.0
 
-# The mappings of the statistics table (every one that appears in a figure or table).
+# The mappings of the statistics table (every one that appears in a figure or table), from the
+# catalogue's rows and the figures' specs.
+_EA, _EA_METHOD = F.EQUAL_AREA_PAIR
 STAT_SPECS = (
     [f"disc/{m}" for m in F.METHODS]
     + [f"hemisphere/{p}" for p in F.PROJECTIONS]
     + [f"sphere/{p}" for p in F.PROJECTIONS if p in F.WHOLE_SPHERE]
     + [f"quincuncial/{p}/{m}" for p, m in F.QUINCUNCIAL]
-    + ["sphere/equidistant/squircle", "hemisphere/lambert/shirley"]
+    + [F.FIGURE2, f"hemisphere/{_EA}/{_EA_METHOD}"]
 )
 # The mappings of the precision table (section 5.2: disc/square, and sphere/square).
 PRECISION_SPECS = (
     [f"disc/{m}" for m in F.METHODS]
     + [f"hemisphere/{p}" for p in F.PROJECTIONS]
     + [f"quincuncial/{p}/{m}" for p, m in F.QUINCUNCIAL]
-    + [f"quincuncial/lambert/{m}" for m in F.METHODS if m != "shirley"]
-    + ["sphere/equidistant/squircle", "sphere/lambert", "sphere/lambert/shirley"]
+    + [f"quincuncial/{_EA}/{m}" for m in F.METHODS if m != _EA_METHOD]
+    + [F.FIGURE2, f"sphere/{_EA}", f"sphere/{_EA}/{_EA_METHOD}"]
 )
 
 

@@ -2,6 +2,8 @@
 //! lives here; shapes, dtypes and broadcasting are handled by python/sds/_api.py, which passes
 //! contiguous 1-D arrays of one dtype.
 
+mod catalogue;
+
 use numpy::{PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -55,6 +57,19 @@ impl PyMapping {
     #[getter]
     fn codomain(&self) -> &'static str {
         self.inner.codomain().name()
+    }
+
+    /// The map points where the map is singular (the catalogue's square-root corners).
+    #[getter]
+    fn singular_points(&self) -> Vec<(f64, f64)> {
+        self.inner.singular_map_points()
+    }
+
+    /// (family, projection or None, method or None): the names of the catalogue rows it is made of.
+    #[getter]
+    fn parts(&self) -> (&'static str, Option<&'static str>, Option<&'static str>) {
+        let l = self.inner.layout;
+        (l.family().name, l.projection().map(|p| p.name()), l.method().map(|m| m.name()))
     }
 
     fn describe(&self) -> String {
@@ -271,6 +286,7 @@ fn list_mappings() -> Vec<String> {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyMapping>()?;
     m.add_function(wrap_pyfunction!(list_mappings, m)?)?;
+    m.add_function(wrap_pyfunction!(catalogue::_catalogue, m)?)?;
     m.add_function(wrap_pyfunction!(format_rows, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("TISSOT_NAMES", sds::Tissot::NAMES.to_vec())?;

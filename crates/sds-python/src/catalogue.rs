@@ -1,0 +1,88 @@
+//! `sds._core._catalogue()`: the core's catalogue rows as plain dicts, which python/sds/_catalogue.py
+//! wraps in frozen dataclasses (`sds.catalogue()`).
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sds::catalogue::{FamilyRow, Part, FAMILIES, METHODS, OPTION_SPECS, PAPER_SPECS, PROJECTIONS};
+
+fn part(p: Part) -> &'static str {
+    match p {
+        Part::No => "no",
+        Part::Optional => "optional",
+        Part::Required => "required",
+    }
+}
+
+fn family<'py>(py: Python<'py>, f: &FamilyRow) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("name", f.name)?;
+    d.set_item("alias", f.alias)?;
+    d.set_item("form", f.form)?;
+    d.set_item("description", (f.description.0, f.description.1))?;
+    d.set_item("section", f.section)?;
+    d.set_item("projection", part(f.projection))?;
+    d.set_item("method", part(f.method))?;
+    d.set_item("whole_sphere_projection", f.whole_sphere_projection)?;
+    d.set_item("domain", f.domain.name())?;
+    d.set_item("kinks", format!("{:?}", f.kinks).to_lowercase())?;
+    d.set_item("seams", f.seams)?;
+    d.set_item("specs", f.canonical_specs())?;
+    Ok(d)
+}
+
+/// The catalogue: `{"methods": [...], "projections": [...], "families": [...], "option_specs":
+/// [...], "paper_specs": {...}}`.
+#[pyfunction]
+pub fn _catalogue(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let methods = METHODS
+        .iter()
+        .map(|r| {
+            let d = PyDict::new(py);
+            d.set_item("name", r.name)?;
+            d.set_item("title", r.title)?;
+            d.set_item("description", r.description)?;
+            d.set_item("section", r.section)?;
+            d.set_item("equal_area", r.equal_area)?;
+            d.set_item("conformal", r.conformal)?;
+            d.set_item("singular_corners", r.singular_corners)?;
+            d.set_item("kinks_on_diagonals", r.kinks_on_diagonals)?;
+            Ok(d)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let projections = PROJECTIONS
+        .iter()
+        .map(|r| {
+            let d = PyDict::new(py);
+            d.set_item("name", r.name)?;
+            d.set_item("title", r.title)?;
+            d.set_item("description", r.description)?;
+            d.set_item("section", r.section)?;
+            d.set_item("equal_area", r.equal_area)?;
+            d.set_item("conformal", r.conformal)?;
+            d.set_item("whole_sphere", r.whole_sphere)?;
+            d.set_item("hemisphere_scale", r.hemisphere_scale)?;
+            d.set_item("flat_at_far_pole", r.flat_at_far_pole)?;
+            d.set_item("table3_method", r.table3_method.name())?;
+            match r.parameter {
+                Some(p) => {
+                    let q = PyDict::new(py);
+                    q.set_item("name", p.name)?;
+                    q.set_item("default", p.default)?;
+                    q.set_item("min", p.min)?;
+                    q.set_item("max", p.max)?;
+                    d.set_item("parameter", q)?;
+                }
+                None => d.set_item("parameter", py.None())?,
+            }
+            Ok(d)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let families = FAMILIES.iter().map(|f| family(py, f)).collect::<PyResult<Vec<_>>>()?;
+    let out = PyDict::new(py);
+    out.set_item("methods", methods)?;
+    out.set_item("projections", projections)?;
+    out.set_item("families", families)?;
+    out.set_item("option_specs", OPTION_SPECS.to_vec())?;
+    out.set_item("paper_specs", PAPER_SPECS.iter().copied().collect::<std::collections::HashMap<_, _>>())?;
+    Ok(out)
+}

@@ -1,0 +1,186 @@
+"""``sds.catalogue()``: the core's catalogue of methods, projections and layout families.
+
+Every list of names and every property of a mapping that Python needs (figures, the report, the
+tests) comes from here, and the rows come from the Rust core (``crates/sds/src/catalogue.rs``), so
+nothing in Python can drift from what the core implements.
+
+>>> import sds
+>>> cat = sds.catalogue()
+>>> [m.name for m in cat.methods if m.equal_area]
+['shirley']
+>>> cat.projection("lambert").equal_area, cat.projection("lambert").table3_method
+(True, 'shirley')
+>>> len(cat.specs()) == len(sds.list_mappings())
+True
+"""
+
+from __future__ import annotations
+
+import functools
+import types
+from dataclasses import dataclass
+from typing import Mapping, Optional, Tuple
+
+from . import _core
+
+__all__ = ["catalogue", "Catalogue", "MethodRow", "ProjectionRow", "FamilyRow", "Parameter"]
+
+
+@dataclass(frozen=True)
+class MethodRow:
+    """A disc <-> square method (Lambers 2016, section 2)."""
+
+    name: str
+    title: str
+    description: str
+    section: str
+    equal_area: bool
+    conformal: bool
+    #: square-root singular at the square's corners (disc points (+-1/sqrt2, +-1/sqrt2))
+    singular_corners: bool
+    #: defined piecewise: not smooth across the square's diagonals |x| = |y|
+    kinks_on_diagonals: bool
+
+    @property
+    def label(self) -> str:
+        """The title with the paper's section, e.g. ``Radial stretching (2.1)``."""
+        return f"{self.title} ({self.section})"
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A projection's numeric option (``,NAME=VALUE`` in a spec)."""
+
+    name: str
+    default: float
+    min: float
+    max: float
+
+
+@dataclass(frozen=True)
+class ProjectionRow:
+    """A sphere <-> disc projection (Lambers 2016, section 3)."""
+
+    name: str
+    title: str
+    description: str
+    section: str
+    equal_area: bool
+    conformal: bool
+    #: can map the whole sphere into the disc (``sphere/NAME``)
+    whole_sphere: bool
+    hemisphere_scale: float
+    #: whole sphere: r'(pi) = 0, the inverse is ill-conditioned next to the rim
+    flat_at_far_pole: bool
+    #: the method the paper's Table 3 pairs it with in the quincuncial layout
+    table3_method: str
+    parameter: Optional[Parameter]
+
+    @property
+    def label(self) -> str:
+        """The title with the parameter's default and the paper's section."""
+        if not self.parameter:
+            return f"{self.title} ({self.section})"
+        symbol = _SYMBOLS.get(self.parameter.name, self.parameter.name)
+        return f"{self.title}, {symbol} = {self.parameter.default:g} ({self.section})"
+
+
+#: How a parameter's name is written in figures.
+_SYMBOLS = {"beta": "\u03b2"}
+
+
+@dataclass(frozen=True)
+class FamilyRow:
+    """A layout family: the first part of a spec (``disc``, ``hemisphere``, ...)."""
+
+    name: str
+    alias: Optional[str]
+    form: str
+    #: what is mapped to what, without and with the METHOD part
+    description: Tuple[str, str]
+    section: str
+    #: whether the spec takes a PROJECTION / METHOD part: "no", "optional" or "required"
+    projection: str
+    method: str
+    whole_sphere_projection: bool
+    #: the forward domain: "disc", "hemisphere" or "sphere"
+    domain: str
+    kinks: str
+    seams: str
+    #: the family's canonical specs, in the order of ``sds.list_mappings()``
+    specs: Tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Catalogue:
+    """The rows, in the paper's order, and lookups by name."""
+
+    methods: Tuple[MethodRow, ...]
+    projections: Tuple[ProjectionRow, ...]
+    families: Tuple[FamilyRow, ...]
+    #: specs with options beyond the defaults, exercised wherever every canonical spec is
+    option_specs: Tuple[str, ...]
+    #: the paper's figures whose spec no row's property names, e.g. ``paper_specs["figure2"]``
+    paper_specs: Mapping[str, str]
+
+    def method(self, name: str) -> MethodRow:
+        return _find(self.methods, name, "method")
+
+    def projection(self, name: str) -> ProjectionRow:
+        return _find(self.projections, name, "projection")
+
+    def family(self, name: str) -> FamilyRow:
+        return _find(self.families, name, "family")
+
+    def specs(self, family: Optional[str] = None) -> Tuple[str, ...]:
+        """The canonical specs, of one family or of all."""
+        rows = self.families if family is None else (self.family(family),)
+        return tuple(s for f in rows for s in f.specs)
+
+    def table3(self) -> Tuple[Tuple[str, str], ...]:
+        """The (projection, method) pairs of the paper's Table 3 (quincuncial layout)."""
+        return tuple((p.name, p.table3_method) for p in self.projections)
+
+    def equal_area(self) -> ProjectionRow:
+        """The equal-area projection (the paper's Figures 1 and 4 use it with its Table 3 method)."""
+        return next(p for p in self.projections if p.equal_area)
+
+    def conformal(self) -> ProjectionRow:
+        """The conformal projection (with its Table 3 method: Peirce's map, Figure 3)."""
+        return next(p for p in self.projections if p.conformal)
+
+    def parametrised(self) -> ProjectionRow:
+        """The projection with a parameter (the mixture's beta: Figure 7)."""
+        return next(p for p in self.projections if p.parameter)
+
+
+def _find(rows, name, what):
+    for r in rows:
+        if r.name == name:
+            return r
+    raise KeyError(f"no {what} {name!r} in the catalogue: {', '.join(r.name for r in rows)}")
+
+
+@functools.lru_cache(maxsize=1)
+def catalogue() -> Catalogue:
+    """The catalogue of the core: methods, projections, layout families, option specs."""
+    raw = _core._catalogue()
+
+    def proj(d):
+        d = dict(d)
+        d["parameter"] = Parameter(**d["parameter"]) if d["parameter"] else None
+        return ProjectionRow(**d)
+
+    def fam(d):
+        d = dict(d)
+        d["description"] = tuple(d["description"])
+        d["specs"] = tuple(d["specs"])
+        return FamilyRow(**d)
+
+    return Catalogue(
+        methods=tuple(MethodRow(**d) for d in raw["methods"]),
+        projections=tuple(proj(d) for d in raw["projections"]),
+        families=tuple(fam(d) for d in raw["families"]),
+        option_specs=tuple(raw["option_specs"]),
+        paper_specs=types.MappingProxyType(dict(raw["paper_specs"])),
+    )
