@@ -5,19 +5,15 @@ import pytest
 import sds
 
 ALL_SPECS = sds.list_mappings()
-# Options beyond the defaults, exercised wherever every spec is.
-OPTION_SPECS = [
-    "hemisphere/mixture,beta=0",
-    "hemisphere/mixture,beta=1",
-    "quincuncial/mixture/squircle,beta=0.7",
-    "hemisphere/lambert,center=south",
-    "sphere/equidistant/squircle,center=south",
-    "quincuncial/stereographic/conformal,center=south",
-    "quincuncial/lambert/shirley,lat0=48.2,lon0=16.4",
-    "hemisphere/stereographic,lat0=-33.9,lon0=151.2",
-    "sphere/lambert,lat0=0,lon0=-90",
-    "hemisphere/equidistant,lat0=-90",
-]
+CATALOGUE = sds.catalogue()
+# Options beyond the defaults, exercised wherever every spec is (the catalogue's list, shared with
+# the Rust property tests and the fuzz targets).
+OPTION_SPECS = list(CATALOGUE.option_specs)
+METHODS = [m.name for m in CATALOGUE.methods]
+PROJECTIONS = [p.name for p in CATALOGUE.projections]
+# Methods with square-root singular corners (squircle, elliptical, conformal) and without.
+SINGULAR_METHODS = [m.name for m in CATALOGUE.methods if m.singular_corners]
+REGULAR_METHODS = [m.name for m in CATALOGUE.methods if not m.singular_corners]
 EVERY_SPEC = ALL_SPECS + OPTION_SPECS
 
 

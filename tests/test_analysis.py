@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 
 import sds
+from conftest import PROJECTIONS, REGULAR_METHODS, SINGULAR_METHODS
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIELDS = ("a", "b", "D_A", "D_I", "h", "k", "theta_prime", "s", "omega")
@@ -216,7 +217,7 @@ def _ray_field(spec, n_angles=2001, radius=0.6):
     return ang, sds.tissot(spec, radius * np.cos(ang), radius * np.sin(ang))
 
 
-@pytest.mark.parametrize("method", ["stretch", "shirley"])
+@pytest.mark.parametrize("method", REGULAR_METHODS)
 def test_stretch_and_shirley_D_I_is_largest_on_the_diagonals_and_bounded(method):
     """'D_I is strongest at the square diagonals for the radial stretching mapping and Shirley's
     equal-area mapping, but it does not grow indefinitely for these methods.'"""
@@ -232,7 +233,7 @@ def test_stretch_and_shirley_D_I_is_largest_on_the_diagonals_and_bounded(method)
     assert a.summary["D_I"]["max"] <= d[0] * (1 + 1e-12)
 
 
-@pytest.mark.parametrize("method", ["squircle", "elliptical", "conformal"])
+@pytest.mark.parametrize("method", SINGULAR_METHODS)
 def test_D_A_grows_without_bound_towards_the_corners(method):
     """'D_A grows indefinitely in the corners for Fernandez-Guasti's squircle method, elliptical
     arc mapping, and conformal mapping, with conformal mapping showing the largest errors.'"""
@@ -260,7 +261,7 @@ def test_squircle_and_elliptical_D_I_grows_without_bound_towards_the_corners(met
     assert np.all(np.diff(t.D_I) > 0) and t.D_I[-1] > 100
 
 
-@pytest.mark.parametrize("method", ["stretch", "shirley"])
+@pytest.mark.parametrize("method", REGULAR_METHODS)
 def test_stretch_and_shirley_D_A_is_bounded(method):
     """'D_A tends to increase strongly in the corners ..., except for the radial stretching
     method and, of course, Shirley's equal-area mapping.'"""
@@ -290,7 +291,7 @@ def test_the_compromise_projections_lie_between_equal_area_and_conformal():
     """'... the harmonic mean, mixture, and equidistant mappings all provide good compromises in
     terms of D_A and D_I when compared to the equal-area and conformal mappings.'"""
     s = {p: sds.analyze("hemisphere/" + p, grid=256).summary
-         for p in ("lambert", "stereographic", "harmonic-mean", "mixture", "equidistant")}
+         for p in PROJECTIONS}
     for p in ("harmonic-mean", "mixture", "equidistant"):
         assert s[p]["D_A"]["max"] < s["stereographic"]["D_A"]["max"]
         assert s[p]["D_I"]["max"] < s["lambert"]["D_I"]["max"]
@@ -352,7 +353,7 @@ def test_singular_corners_are_infinite_and_undefined():
     c = math.sqrt(0.5)
     c1 = np.nextafter(c, 0)
     assert not sds.Mapping("disc/squircle").forward(c, c)[0] <= 1  # (c, c) is outside: NaN
-    for method in ("squircle", "elliptical", "conformal"):
+    for method in SINGULAR_METHODS:
         m = sds.Mapping("disc/" + method)
         u, v = m.inverse(np.array([1.0, -1.0, -1.0, 1.0]), np.array([1.0, 1.0, -1.0, -1.0]))
         assert np.all(np.abs(np.abs(u) - c1) <= 2e-16), (method, u)

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import sds
+from conftest import METHODS
 
 
 def test_list_and_describe():
@@ -21,7 +22,7 @@ def test_list_and_describe():
 @pytest.mark.parametrize(
     "spec, fragment",
     [
-        ("disc/nope", "valid methods are stretch, shirley, squircle, elliptical, conformal"),
+        ("disc/nope", "valid methods are " + ", ".join(METHODS)),
         ("torus/lambert", "valid forms are"),
         ("sphere/stereographic", "cannot map the whole sphere"),
         ("hemisphere/mixture,beta=1.5", "outside [0, 1]"),

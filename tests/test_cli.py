@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import METHODS
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -190,7 +191,7 @@ def test_disc_square_closed_forms():
     close(r.numbers()[1], [0.5 * math.sqrt(1 - 0.03125), -0.25 * math.sqrt(1 - 0.125)])
     close(r.numbers()[2], [h, h])
     # Every method maps the square's corner to the disc's diagonal and keeps the axes.
-    for method in ("stretch", "shirley", "squircle", "elliptical", "conformal"):
+    for method in METHODS:
         r = sds("inverse", f"disc/{method}", stdin="1 1\n0 0\n1 0\n")
         assert r.rc == 0, (method, r.err)
         close(r.numbers()[0], [h, h], tol=1e-12)

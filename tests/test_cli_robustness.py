@@ -25,6 +25,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sds import cli
+from conftest import METHODS
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -123,7 +124,7 @@ def test_usage_errors_end_to_end(name):
 
 def test_a_bad_spec_names_what_is_valid():
     r = run(["forward", "disc/nope"], stdin=b"0 0\n")
-    assert b"stretch, shirley, squircle, elliptical, conformal" in r.stderr, r.stderr
+    assert ", ".join(METHODS).encode() in r.stderr, r.stderr
 
 
 def test_a_spec_that_is_not_text_is_named_as_the_spec():

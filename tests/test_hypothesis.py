@@ -26,7 +26,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import sds
-from conftest import EVERY_SPEC, point_distance, unit_vectors
+from conftest import CATALOGUE, EVERY_SPEC, point_distance, unit_vectors
 
 EXAMPLES = int(os.environ.get("SDS_HYPOTHESIS_EXAMPLES", "60"))
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -89,20 +89,13 @@ def check_domain_outputs(m, a, b, what):
     assert np.all(inside | ambiguous), f"{what}: an output in the other hemisphere"
 
 
-def _corner_points(m):
-    if m.spec.startswith("quincuncial/"):
-        return [(1, 0), (-1, 0), (0, 1), (0, -1)] + [(0.5 * (sx + sy), 0.5 * (sy - sx)) for sx in (-1, 1) for sy in (-1, 1)]
-    return [(sx, sy) for sx in (-1, 1) for sy in (-1, 1)]
-
-
 def tolerance(m, a, b, x, y, base=1e-12, loose=1e-7):
     """The round-trip bound per point (the module doc): base, or loose where ill-conditioned."""
     tol = np.full(np.shape(x), base)
-    method = m.spec.split(",")[0].split("/")[-1]
-    if m.codomain == "square" and method in ("squircle", "elliptical", "conformal"):
-        for cx, cy in _corner_points(m):
-            tol[np.maximum(np.abs(x - cx), np.abs(y - cy)) < 1e-3] = loose
-    if m.spec.startswith("sphere/lambert"):
+    family, proj, _ = m.parts
+    for cx, cy in m.singular_points:  # the catalogue's square-root corners
+        tol[np.maximum(np.abs(x - cx), np.abs(y - cy)) < 1e-3] = loose
+    if family == "sphere" and CATALOGUE.projection(proj).flat_at_far_pole:
         anti = -_centre(m) if _oblique(m) or "center=south" in m.spec else np.array([0.0, 0.0, -1.0])
         c = np.linalg.norm(unit_vectors(a, b) - anti[:, None], axis=0)
         with np.errstate(divide="ignore"):

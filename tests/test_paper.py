@@ -8,6 +8,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from conftest import METHODS
 
 from sds import colormaps as cm
 from sds import report
@@ -106,7 +107,7 @@ def test_paper_writes_every_figure_and_table(paper):
     on_disk = {f.name for f in paper.iterdir() if f.suffix in (".png", ".svg")}
     assert on_disk <= set(srcs), on_disk - set(srcs)  # every image file is shown
     # One file per table cell: Table 1 has 5 methods x (shape, D_A, D_I).
-    for m in ["stretch", "shirley", "squircle", "elliptical", "conformal"]:
+    for m in METHODS:
         for kind in ["shape.svg", "DA.png", "DI.png"]:
             assert f"t1-{m}-{kind}" in on_disk
     for f in on_disk:

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import sds
-from conftest import EVERY_SPEC, domain_points, map_points, point_distance
+from conftest import CATALOGUE, EVERY_SPEC, METHODS, PROJECTIONS, domain_points, map_points, point_distance
 
 TOL = 1e-12
 N = 40000
@@ -36,17 +36,11 @@ def test_round_trip_from_the_domain(spec, rng):
 def _corner_allowance(m, x, y):
     """Map points where the documented ill-conditioning applies (see the module doc)."""
     loose = np.zeros(x.shape, bool)
-    method = m.spec.split(",")[0].split("/")[-1]
-    if m.codomain == "square" and method in ("squircle", "elliptical", "conformal"):
-        if m.spec.startswith("quincuncial/"):
-            # the hemisphere squares' corners sit at the edge midpoints and the diamond's corners
-            pts = [(1, 0), (-1, 0), (0, 1), (0, -1)]
-            pts += [(0.5 * (sx + sy), 0.5 * (sy - sx)) for sx in (-1, 1) for sy in (-1, 1)]
-        else:
-            pts = [(sx, sy) for sx in (-1, 1) for sy in (-1, 1)]
-        for cx, cy in pts:
-            loose |= np.maximum(np.abs(x - cx), np.abs(y - cy)) < 1e-3
-    if m.spec.startswith("sphere/lambert"):
+    family, proj, method = m.parts
+    # the square-root singular corners, wherever the layout puts them (the catalogue's)
+    for cx, cy in m.singular_points:
+        loose |= np.maximum(np.abs(x - cx), np.abs(y - cy)) < 1e-3
+    if family == "sphere" and CATALOGUE.projection(proj).flat_at_far_pole:
         u, v = (x, y) if m.codomain == "disc" else sds.Mapping("disc/" + method).inverse(x, y)
         loose |= np.hypot(u, v) > 1 - 1e-6
     return loose
@@ -117,7 +111,7 @@ def test_out_of_domain_is_nan_and_never_raises(spec):
     assert np.all(np.isnan(u) & np.isnan(v)), (spec, u, v)
 
 
-@pytest.mark.parametrize("method", ["stretch", "shirley", "squircle", "elliptical", "conformal"])
+@pytest.mark.parametrize("method", METHODS)
 def test_disc_square_commutes_with_the_symmetries_of_the_square(method, rng):
     m = sds.Mapping("disc/" + method)
     r = np.sqrt(rng.uniform(0, 1, 5000))
@@ -132,8 +126,8 @@ def test_disc_square_commutes_with_the_symmetries_of_the_square(method, rng):
         assert err.max() <= 1e-14, f"disc/{method}: symmetry ({su},{sv},swap={swap}) off by {err.max():.3g}"
 
 
-@pytest.mark.parametrize("proj", ["lambert", "stereographic", "harmonic-mean", "mixture", "equidistant"])
-@pytest.mark.parametrize("method", ["stretch", "shirley", "squircle", "elliptical", "conformal"])
+@pytest.mark.parametrize("proj", PROJECTIONS)
+@pytest.mark.parametrize("method", METHODS)
 def test_quincuncial_is_continuous_across_the_equator_and_seams(proj, method):
     """Points just north and south of the equator land next to each other (the diamond's edge),
     and so do points on either side of the fold lines (meridians that meet the square's edge)."""
@@ -174,7 +168,7 @@ def test_pole_and_corner_conventions():
 
 
 def test_signed_zeros_are_kept_by_the_disc_square_maps():
-    for method in ["stretch", "shirley", "squircle", "elliptical"]:
+    for method in METHODS:
         m = sds.Mapping("disc/" + method)
         x, y = m.forward(np.array([-0.0, 0.5]), np.array([-0.0, -0.0]))
         assert np.signbit(x[0]) and np.signbit(y[0]) and np.signbit(y[1]), method
