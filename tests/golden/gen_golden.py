@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
 """Independent golden values for every sds mapping, computed in mpmath at 60 digits.
 
-Regenerate (from the repository root; about 20 s on 2 cores; needs only python3 + mpmath):
+Regenerate (from the repository root; needs only python3 + mpmath): `make golden` (every golden
+file), or this file alone:
 
     python3 tests/golden/gen_golden.py
 
-Nothing here calls our own code: every mapping is written again from its mathematical definition in
-M. Lambers, "Mappings between Sphere, Disc, and Square", JCGT 5(2), 2016, with the conventions of
-DESIGN.md ("Contract"), in mpmath (60 significant digits):
+Nothing here calls our own code. The mappings themselves come from the reference oracle,
+tests/golden/oracle.py (one mpmath function pair per method and projection, the layouts, the
+aspects and the folds, written from M. Lambers, "Mappings between Sphere, Disc, and Square",
+JCGT 5(2), 2016, with the conventions of docs/conventions.md; its docstring lists them). This
+file chooses the points, decides their domain membership exactly, evaluates the oracle at 60
+significant digits, routes each point into a block by kind and writes the files:
 
 * disc <-> square: radial stretching with the paper's sign error corrected (rays are kept), Shirley
   per ray, Fernandez-Guasti squircle (inverse rationalised), elliptical arc (the paper's formulas as
@@ -18,10 +22,15 @@ DESIGN.md ("Contract"), in mpmath (60 significant digits):
 * sphere <-> disc: the radius functions of the paper's section 3, hemisphere scalings, disc polar
   angle phi = lon - pi/2 (u = r sin(lon), v = -r cos(lon)), options center=south (lat -> -lat) and
   lat0/lon0 (the oblique aspect of PROJ: the point's colatitude is its angular distance c from the
-  centre and its longitude pi - Az, Az its azimuth seen from the centre), checked below against
-  Snyder's oblique formulas for laea/aeqd/stere.
+  centre and its longitude pi - Az, Az its azimuth seen from the centre), checked (oracle.self_check)
+  against Snyder's oblique formulas for laea/aeqd/stere.
 * layouts: hemisphere, pole-at-border (whole sphere) and Peirce's quincuncial arrangement with the
-  tie and fold rules of DESIGN.md.
+  tie and fold rules of docs/conventions.md.
+
+The names this module had before the oracle existed (stretch_d2s ... conformal_d2s, cn, METHODS,
+SINGULAR_METHODS, jac_s2d, cond_d2s, hemi_scale, radius, colatitude, Spec, rotate_fwd, rotate_inv,
+forward, inverse, quadrant, fold, Out, ... and the constants PI, HALF_PI, SQRT2, M_HALF, K at 60
+digits) are re-exported from the oracle, so `import gen_golden` keeps working.
 
 Inputs are Python floats (exact f64 values) converted exactly to mpf, so each truth is that of the
 f64 (or f32) input itself. Domain membership is decided exactly (fractions); points where the exact
@@ -50,7 +59,7 @@ Inputs are repr(float) (exact round trip), outputs 21 significant digits; sphere
                 what any f64 evaluation makes, is amplified by J; the map itself, not the code,
                 limits the accuracy there). Inverse near-corner blocks are well conditioned: 1e-12.
   multi-image   quincuncial forward points on (or within 1e-12 of) a seam, i.e. a southern meridian
-                lon = 0, +-pi/2, pi, or at the south pole: the point has several images (DESIGN.md:
+                lon = 0, +-pi/2, pi, or at the south pole: the point has several images (docs/conventions.md:
                 mirror images across the edge's midpoint; every corner for the south pole); after the
                 per-line tol the alternative images follow as pairs; any listed image is right
   near-rim      inverse points of whole-sphere Lambert maps whose disc point is within 1e-6 of the
@@ -77,12 +86,24 @@ corners, seams and the domain boundary where float32 cannot decide or resolve an
 import math
 import os
 import random
-import struct
+import sys
 import time
 from fractions import Fraction
 
 import mpmath as mp
-from mpmath import mpf, mpc
+from mpmath import mpf
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+import oracle  # noqa: E402
+from oracle import (  # noqa: E402,F401  (re-exported: other tests import them from here)
+    stretch_d2s, stretch_s2d, shirley_d2s, shirley_s2d, squircle_d2s, squircle_s2d,
+    elliptical_d2s, elliptical_s2d, cn, conformal_s2d, conformal_d2s, conformal_seed,
+    _conformal_seed, METHODS, METHOD_NAMES, SINGULAR_METHODS, PIECEWISE_METHODS, PROJECTIONS,
+    jac_s2d, cond_d2s, hemi_scale, radius, colatitude, Spec, val_str, dot, rotate_fwd, rotate_inv,
+    wrap_lon, finite, in_disc_exact, in_disc_f64, f32, in_disc_f32, in_square, Out, forward,
+    quadrant, fold, inverse, disc_point_to_sphere, forward_parts)
 
 DPS = 60
 mp.mp.dps = DPS
@@ -90,515 +111,14 @@ mp.mp.dps = DPS
 PI = mp.pi
 HALF_PI = mp.pi / 2
 SQRT2 = mp.sqrt(2)
-M_HALF = mpf(1) / 2  # parameter m = k^2 of the conformal map, k = 1/sqrt 2
+M_HALF = oracle.M_HALF  # parameter m = k^2 of the conformal map, k = 1/sqrt 2
 K = mp.ellipk(M_HALF)
 EPS = 2.0 ** -52
 TOL = 1e-12
 NEAR_CORNER_ULPS = 16
 F32_TOL = 1e-6
-HERE = os.path.dirname(os.path.abspath(__file__))
 SIG = 21  # significant digits printed for outputs
 
-
-# ---------------------------------------------------------------------------------------------
-# disc <-> square, in mpmath. d2s: (u, v) -> (x, y); s2d: (x, y) -> (u, v).
-# Each expects a point of its closed domain (checked exactly by the callers).
-# ---------------------------------------------------------------------------------------------
-
-def stretch_d2s(u, v):
-    # Rays are kept: (x, y) = (u, v) r / max(|u|, |v|)  (i.e. y = r v/|u| for |u| >= |v|).
-    m = max(abs(u), abs(v))
-    if m == 0:
-        return mpf(0), mpf(0)
-    f = mp.sqrt(u * u + v * v) / m
-    return u * f, v * f
-
-
-def stretch_s2d(x, y):
-    # (u, v) = (x, y) max(|x|, |y|) / t  (i.e. v = |x| y / t for |x| >= |y|).
-    m = max(abs(x), abs(y))
-    if m == 0:
-        return mpf(0), mpf(0)
-    f = m / mp.sqrt(x * x + y * y)
-    return x * f, y * f
-
-
-def shirley_d2s(u, v):
-    r = mp.sqrt(u * u + v * v)
-    if r == 0:
-        return mpf(0), mpf(0)
-    if abs(u) >= abs(v):
-        return mp.sign(u) * r, 4 / PI * r * mp.atan(v / abs(u))
-    return 4 / PI * r * mp.atan(u / abs(v)), mp.sign(v) * r
-
-
-def shirley_s2d(x, y):
-    if x == 0 and y == 0:
-        return mpf(0), mpf(0)
-    if abs(x) >= abs(y):
-        a = PI / 4 * y / abs(x)
-        return x * mp.cos(a), abs(x) * mp.sin(a)
-    a = PI / 4 * x / abs(y)
-    return abs(y) * mp.sin(a), y * mp.cos(a)
-
-
-def squircle_s2d(x, y):
-    # (u, v) = (x, y) sqrt(x^2 + y^2 - x^2 y^2) / sqrt(x^2 + y^2)
-    t2 = x * x + y * y
-    if t2 == 0:
-        return mpf(0), mpf(0)
-    f = mp.sqrt(x * x + y * y - x * x * y * y) / mp.sqrt(t2)
-    return x * f, y * f
-
-
-def squircle_d2s(u, v):
-    # (x, y) = (u, v) sqrt(2 / (1 + sqrt(1 - 4 u^2 v^2 / (u^2 + v^2)))): the paper's w/v, w/u with
-    # the difference A - sqrt(A (A - 4u^2v^2)) rationalised (the printed form needs hundreds of
-    # digits near the axes for tiny inputs such as v = 1e-300).
-    a = u * u + v * v
-    if a == 0:
-        return mpf(0), mpf(0)
-    q = 4 * u * u * v * v / a
-    g = mp.sqrt(2 / (1 + mp.sqrt(max(mpf(0), 1 - q))))
-    return u * g, v * g
-
-
-def elliptical_s2d(x, y):
-    return x * mp.sqrt(1 - y * y / 2), y * mp.sqrt(1 - x * x / 2)
-
-
-def elliptical_d2s(u, v):
-    # The paper's formulas as printed (Fong 2015); at 60 digits the cancellations are harmless:
-    # the radicands are >= ~1e-17 for any f64 point of the disc, their error ~1e-60.
-    def half_root(a):
-        return mp.sqrt(max(mpf(0), a)) / 2
-    x = half_root(2 + u * u - v * v + 2 * SQRT2 * u) - half_root(2 + u * u - v * v - 2 * SQRT2 * u)
-    y = half_root(2 - u * u + v * v + 2 * SQRT2 * v) - half_root(2 - u * u + v * v - 2 * SQRT2 * v)
-    return x, y
-
-
-def cn(z):
-    return mp.ellipfun('cn', z, m=M_HALF)
-
-
-def conformal_s2d(x, y):
-    # Paper, section 2.5: x' = x/2 - y/2, y' = x/2 + y/2, w = cn(K(1 - x') - i K y'),
-    # u = (Re w + Im w)/sqrt 2, v = (Im w - Re w)/sqrt 2.  mpmath's cn is complex-capable.
-    if x == 0 and y == 0:
-        return mpf(0), mpf(0)
-    xp = x / 2 - y / 2
-    yp = x / 2 + y / 2
-    w = cn(mpc(K * (1 - xp), -K * yp))
-    return (w.real + w.imag) / SQRT2, (w.imag - w.real) / SQRT2
-
-
-def _conformal_seed(u, v):
-    # The paper's disc -> square formulas (Lee 1976), evaluated at 60 digits: a seed only.
-    up = (u - v) / SQRT2
-    vp = (u + v) / SQRT2
-    a = up * up + vp * vp
-    b = up * up - vp * vp
-    t = mp.sqrt((1 + a * a) ** 2 - 4 * b * b)
-    uu = 1 + 2 * b - a * a
-
-    def acos_clamped(c):
-        return mp.acos(max(mpf(-1), min(mpf(1), c)))
-    alpha = acos_clamped((2 * a - t) / uu) if uu != 0 else HALF_PI
-    beta = acos_clamped(uu / (2 * a + t))
-    xp = mp.sign(up) * (1 - mp.ellipf(alpha, M_HALF) / (2 * K))
-    yp = mp.sign(vp) * mp.ellipf(beta, M_HALF) / (2 * K)
-    return xp + yp, yp - xp
-
-
-def conformal_d2s(u, v):
-    """Solve conformal_s2d(x, y) = (u, v): Newton on cn(z) = w, z = K(1 - x') - i K y'."""
-    if u == 0 and v == 0:
-        return mpf(0), mpf(0)
-    w = mpc((u - v) / SQRT2, (u + v) / SQRT2)
-    x0, y0 = _conformal_seed(u, v)
-    z = mpc(K * (1 - (x0 - y0) / 2), -K * (x0 + y0) / 2)
-    goal = mpf(10) ** (-(DPS - 6))
-    for _ in range(40):
-        f = cn(z) - w
-        if abs(f) < goal:
-            break
-        d = -mp.ellipfun('sn', z, m=M_HALF) * mp.ellipfun('dn', z, m=M_HALF)
-        z = z - f / d
-    else:
-        raise RuntimeError("conformal inverse did not converge at (%s, %s)" % (u, v))
-    xp = 1 - z.real / K
-    yp = -z.imag / K
-    x, y = xp + yp, yp - xp
-    # Verify: inside the square and mapped forward again onto (u, v).
-    assert abs(x) <= 1 + mpf(10) ** -40 and abs(y) <= 1 + mpf(10) ** -40, (u, v, x, y)
-    uu, vv = conformal_s2d(x, y)
-    assert abs(uu - u) + abs(vv - v) < mpf(10) ** -45, (u, v, x, y, uu, vv)
-    return max(mpf(-1), min(mpf(1), x)), max(mpf(-1), min(mpf(1), y))
-
-
-METHODS = {
-    'stretch': (stretch_d2s, stretch_s2d),
-    'shirley': (shirley_d2s, shirley_s2d),
-    'squircle': (squircle_d2s, squircle_s2d),
-    'elliptical': (elliptical_d2s, elliptical_s2d),
-    'conformal': (conformal_d2s, conformal_s2d),
-}
-SINGULAR_METHODS = ('squircle', 'elliptical', 'conformal')
-
-
-def jac_s2d(method, x, y):
-    """Jacobian of square -> disc at (x, y), central differences at 60 digits (h = 1e-22)."""
-    s2d = METHODS[method][1]
-    h = mpf(10) ** -22
-    ua, va = s2d(x + h, y)
-    ub, vb = s2d(x - h, y)
-    uc, vc = s2d(x, y + h)
-    ud, vd = s2d(x, y - h)
-    return ((ua - ub) / (2 * h), (uc - ud) / (2 * h)), ((va - vb) / (2 * h), (vc - vd) / (2 * h))
-
-
-def cond_d2s(method, x, y):
-    """||J||_inf of disc -> square at the disc point whose image is (x, y): ||inverse of J_s2d||."""
-    (a, b), (c, d) = jac_s2d(method, x, y)
-    det = a * d - b * c
-    if det == 0:
-        return mp.inf
-    return max(abs(d) + abs(b), abs(c) + abs(a)) / abs(det)
-
-
-# ---------------------------------------------------------------------------------------------
-# sphere <-> disc (paper section 3)
-# ---------------------------------------------------------------------------------------------
-
-def hemi_scale(proj):
-    return {'lambert': SQRT2, 'stereographic': mpf(1), 'harmonic-mean': 1 / (SQRT2 - 1),
-            'mixture': mpf(1), 'equidistant': mpf(2)}[proj]
-
-
-def radius(proj, theta, hemi, beta):
-    """Disc radius of the colatitude theta."""
-    if proj == 'lambert':
-        r = mp.sin(theta / 2)
-    elif proj == 'stereographic':
-        r = mp.tan(theta / 2)
-    elif proj == 'harmonic-mean':
-        r = mp.tan(theta / 4)
-    elif proj == 'mixture':
-        t = mp.tan(theta / 2)
-        return mp.sqrt(1 + beta) * t / mp.sqrt(1 + beta * t * t)
-    elif proj == 'equidistant':
-        r = theta / PI
-    else:
-        raise ValueError(proj)
-    return r * hemi_scale(proj) if hemi else r
-
-
-def colatitude(proj, r, hemi, beta):
-    """Colatitude of the disc radius r."""
-    s = hemi_scale(proj) if hemi else mpf(1)
-    if proj == 'lambert':
-        return 2 * mp.asin(min(mpf(1), r / s))
-    if proj == 'stereographic':
-        return 2 * mp.atan(r)
-    if proj == 'harmonic-mean':
-        return 4 * mp.atan(r / s)
-    if proj == 'mixture':
-        return 2 * mp.atan(r / mp.sqrt(1 + beta * (1 - r * r)))
-    if proj == 'equidistant':
-        return r * PI / s
-    raise ValueError(proj)
-
-
-# ---------------------------------------------------------------------------------------------
-# specs
-# ---------------------------------------------------------------------------------------------
-
-class Spec:
-    def __init__(self, text):
-        self.text = text
-        parts = text.split(',')
-        path = parts[0].split('/')
-        self.layout = 'sphere' if path[0] == 'pole-at-border' else path[0]  # an alias
-        self.proj = None
-        self.method = None
-        if self.layout == 'disc':
-            self.method = path[1]
-        else:
-            self.proj = path[1]
-            if len(path) > 2:
-                self.method = path[2]
-        self.beta = mpf('0.4')
-        self.center = 'north'
-        lat0, lon0 = 90, 0
-        for opt in parts[1:]:
-            key, val = opt.split('=')
-            if key == 'beta':
-                self.beta = mpf(val)
-            elif key == 'center':
-                self.center = val
-            elif key == 'lat0':
-                lat0 = float(val)
-            elif key == 'lon0':
-                lon0 = float(val)
-            else:
-                raise ValueError(opt)
-        self.rot = not (lat0 == 90 and lon0 == 0)
-        if self.rot:
-            p0 = mp.radians(mpf(val_str(lat0)))
-            l0 = mp.radians(mpf(val_str(lon0)))
-            self.C = (mp.cos(p0) * mp.cos(l0), mp.cos(p0) * mp.sin(l0), mp.sin(p0))
-            self.E = (-mp.sin(l0), mp.cos(l0), mpf(0))
-            self.N = (-mp.sin(p0) * mp.cos(l0), -mp.sin(p0) * mp.sin(l0), mp.cos(p0))
-            self.lat0, self.lon0 = p0, l0
-        # plane side of the map: 'disc' or 'square'
-        self.plane = 'square' if (self.method or self.layout == 'quincuncial') else 'disc'
-        self.sphere_input = self.layout != 'disc'
-
-
-def val_str(x):
-    return repr(float(x))
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def rotate_fwd(S, lon, lat):
-    """(lon, lat) -> (lam, theta) in the frame centred on (lat0, lon0): theta = angular distance
-    c from the centre, lam = pi - Az (Az azimuth from the centre, clockwise from north)."""
-    p = (mp.cos(lat) * mp.cos(lon), mp.cos(lat) * mp.sin(lon), mp.sin(lat))
-    xr, yr, zr = -dot(p, S.N), dot(p, S.E), dot(p, S.C)
-    return mp.atan2(yr, xr), mp.atan2(mp.hypot(xr, yr), zr)
-
-
-def rotate_inv(S, lam, theta):
-    st, ct = mp.sin(theta), mp.cos(theta)
-    xr, yr, zr = st * mp.cos(lam), st * mp.sin(lam), ct
-    p = [-xr * S.N[i] + yr * S.E[i] + zr * S.C[i] for i in range(3)]
-    return mp.atan2(p[1], p[0]), mp.atan2(p[2], mp.hypot(p[0], p[1]))
-
-
-def wrap_lon(lon):
-    # into (-pi, pi]; an exact -pi (rounded at 60 digits) becomes +pi
-    while lon <= -PI + mpf(10) ** -45:
-        lon += 2 * PI
-    while lon > PI + mpf(10) ** -45:
-        lon -= 2 * PI
-    return lon
-
-
-def finite(*xs):
-    return all(math.isfinite(x) for x in xs)
-
-
-def in_disc_exact(u, v):
-    return Fraction(u) ** 2 + Fraction(v) ** 2 <= 1
-
-
-def in_disc_f64(u, v):
-    return u * u + v * v <= 1.0
-
-
-def f32(x):
-    return struct.unpack('f', struct.pack('f', x))[0]
-
-
-def in_disc_f32(u, v):
-    return f32(f32(f32(u * u)) + f32(v * v)) <= 1.0
-
-
-def in_square(x, y):
-    return abs(x) <= 1 and abs(y) <= 1
-
-
-class Out:
-    """A truth value with the intermediate data the routing needs."""
-    def __init__(self, a, b, pole=False, square=None, alts=(), seam_dist=None):
-        self.a, self.b = a, b
-        self.pole = pole          # exact pole (inverse, sphere output)
-        self.square = square      # (x, y) of the disc/square stage (forward), for conditioning
-        self.alts = list(alts)    # alternative images (quincuncial seams)
-        self.seam_dist = seam_dist
-        self.rot_amp = 1          # (forward, rotated whole sphere) r / sin(c), see route()
-        self.antipode_dist = None  # (forward, rotated whole sphere) pi - c
-        self.rim_gap = None       # (inverse, whole sphere) 1 - r of the disc point
-
-
-# --- forward: domain -> map --------------------------------------------------------------------
-
-def forward(S, a, b):
-    """Exact forward map of the f64 input (a, b); None when out of the domain."""
-    if not finite(a, b):
-        return None
-    if S.layout == 'disc':
-        if not in_disc_exact(a, b):
-            return None
-        x, y = METHODS[S.method][0](mpf(a), mpf(b))
-        return Out(x, y, square=(x, y))
-    lon, lat = mpf(a), mpf(b)
-    if abs(lat) > HALF_PI:
-        return None
-    if S.center == 'south':
-        lat = -lat
-    if S.rot:
-        lam, theta = rotate_fwd(S, lon, lat)
-        north = mp.cos(theta) >= 0
-    else:
-        lam, theta = lon, HALF_PI - lat
-        north = lat >= 0
-    if S.layout == 'hemisphere':
-        if not north:
-            return None
-        r = radius(S.proj, theta, True, S.beta)
-        u, v = r * mp.sin(lam), -r * mp.cos(lam)
-        if not S.method:
-            return Out(u, v)
-        x, y = METHODS[S.method][0](u, v)
-        return Out(x, y, square=(x, y))
-    if S.layout == 'sphere':
-        r = radius(S.proj, theta, False, S.beta)
-        u, v = r * mp.sin(lam), -r * mp.cos(lam)
-        if not S.method:
-            o = Out(u, v)
-        else:
-            x, y = METHODS[S.method][0](u, v)
-            o = Out(x, y, square=(x, y))
-        if S.rot:
-            # Next to the antipode of the centre the direction of the image (a rim point) comes
-            # from the rotated vector's tiny horizontal part: an f64 rotation gets it to
-            # ~eps / sin(c) only, which moves the disc point by ~eps r / sin(c).
-            o.rot_amp = r / mp.sin(theta) if mp.sin(theta) > 0 else mp.inf
-            o.antipode_dist = PI - theta
-        return o
-    if S.layout == 'quincuncial':
-        if not north:
-            theta = PI - theta  # the southern hemisphere is projected with -lat
-        lam = lam + PI / 4
-        r = radius(S.proj, theta, True, S.beta)
-        u, v = r * mp.sin(lam), -r * mp.cos(lam)
-        sx, sy = METHODS[S.method][0](u, v)
-        x, y = (sx + sy) / 2, (sy - sx) / 2
-        tiny = mpf(10) ** -50
-        if abs(x) < tiny:
-            x = mpf(0)
-        if abs(y) < tiny:
-            y = mpf(0)
-        if north:
-            return Out(x, y, square=(sx, sy))
-        q = quadrant(x, y)
-        fx, fy = fold(q, x, y)
-        alts = []
-        near = mpf('1e-12')
-        cands = set()
-        xs = [s for s, ok in (('+', x >= -near), ('-', x < near)) if ok]
-        ys = [s for s, ok in (('+', y >= -near), ('-', y < near)) if ok]
-        for sxg in xs:
-            for syg in ys:
-                qq = {('+', '+'): 1, ('-', '+'): 2, ('-', '-'): 3, ('+', '-'): 4}[(sxg, syg)]
-                if qq != q:
-                    cands.add(qq)
-        for qq in sorted(cands):
-            ax, ay = fold(qq, x, y)
-            alts.append((max(mpf(-1), min(mpf(1), ax)), max(mpf(-1), min(mpf(1), ay))))
-        return Out(fx, fy, square=(sx, sy), alts=alts, seam_dist=min(abs(x), abs(y)))
-    raise ValueError(S.text)
-
-
-def quadrant(x, y):
-    # ties to the non-negative side, by value
-    if x >= 0:
-        return 1 if y >= 0 else 4
-    return 2 if y >= 0 else 3
-
-
-def fold(q, x, y):
-    if q == 1:
-        return 1 - y, 1 - x
-    if q == 2:
-        return y - 1, x + 1
-    if q == 3:
-        return -1 - y, -1 - x
-    return y + 1, x - 1
-
-
-# --- inverse: map -> domain --------------------------------------------------------------------
-
-def inverse(S, a, b, check=True):
-    """Exact inverse map of the input (a, b) (floats, or mpf with check=False); None when out."""
-    if check:
-        if not finite(a, b):
-            return None
-        if S.plane == 'disc':
-            if not in_disc_exact(a, b):
-                return None
-        elif not in_square(a, b):
-            return None
-    if S.layout == 'disc':
-        u, v = METHODS[S.method][1](mpf(a), mpf(b))
-        return Out(u, v)
-    x, y = mpf(a), mpf(b)
-    hemi = S.layout != 'sphere'
-    south = False
-    if S.layout == 'quincuncial':
-        north = (abs(Fraction(a)) + abs(Fraction(b)) <= 1) if check else (abs(x) + abs(y) <= 1)
-        if not north:
-            x, y = fold(quadrant(x, y), x, y)  # the fold maps are involutions
-            south = True
-        u, v = METHODS[S.method][1](x - y, x + y)
-        on_rim = False
-    elif S.method:
-        u, v = METHODS[S.method][1](x, y)
-        on_rim = check and max(abs(a), abs(b)) == 1  # the square's edge is the unit circle
-    else:
-        u, v = x, y
-        on_rim = check and Fraction(a) ** 2 + Fraction(b) ** 2 == 1
-    r = mp.hypot(u, v)
-    if on_rim:
-        u, v, r = u / r, v / r, mpf(1)
-    theta = colatitude(S.proj, r, hemi, S.beta)
-    pole = (r == 0) or (not hemi and r == 1)
-    lam = mp.atan2(u, -v) if r != 0 else mpf(0)
-    if S.layout == 'quincuncial':
-        lam -= PI / 4
-    if south:
-        theta = PI - theta
-    if S.rot:
-        lon, lat = rotate_inv(S, lam, theta)
-        pole = False
-    else:
-        lon, lat = wrap_lon(lam), HALF_PI - theta
-    if S.center == 'south':
-        lat = -lat
-    if pole:
-        lon = mpf(0)
-        lat = HALF_PI if lat > 0 else -HALF_PI
-    o = Out(lon, lat, pole=pole)
-    o.antipode = not hemi and r == 1  # the whole rim is one point: no unique round trip
-    if not hemi:
-        o.rim_gap = 1 - r
-    return o
-
-
-def disc_point_to_sphere(S, u, v, south=False):
-    """The sphere point whose hemisphere/whole-sphere disc point (before disc -> square) is (u, v)
-    (for the quincuncial layout: of the northern or southern hemisphere). Used to place sphere
-    points next to the singular corners."""
-    u, v = mpf(u), mpf(v)
-    hemi = S.layout != 'sphere'
-    r = mp.hypot(u, v)
-    theta = colatitude(S.proj, r, hemi, S.beta)
-    lam = mp.atan2(u, -v)
-    if S.layout == 'quincuncial':
-        lam -= PI / 4
-    if south:
-        theta = PI - theta
-    if S.rot:
-        lon, lat = rotate_inv(S, lam, theta)
-    else:
-        lon, lat = wrap_lon(lam), HALF_PI - theta
-    if S.center == 'south':
-        lat = -lat
-    return float(lon), float(lat)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -796,9 +316,8 @@ def sphere_out():
 # the specs and their point sets
 # ---------------------------------------------------------------------------------------------
 
-PROJS_HEMI = ('lambert', 'stereographic', 'harmonic-mean', 'mixture', 'equidistant')
-PROJS_SPHERE = ('lambert', 'harmonic-mean', 'equidistant')
-METHOD_NAMES = ('stretch', 'shirley', 'squircle', 'elliptical', 'conformal')
+PROJS_HEMI = oracle.PROJ_NAMES             # every projection has a hemisphere layout
+PROJS_SPHERE = oracle.WHOLE_SPHERE_PROJS   # and these a whole-sphere one
 
 
 def spec_groups():
@@ -1095,77 +614,11 @@ def spec_blocks(job):
 
 
 # ---------------------------------------------------------------------------------------------
-# self-checks of the truth (independent formulas where there are any)
+# self-checks of the truth (independent formulas where there are any): see oracle.self_check
 # ---------------------------------------------------------------------------------------------
 
 def self_checks():
-    # conformal: the paper's real-function formula for the complex cn agrees with mpmath's
-    rng = random.Random(7)
-    for _ in range(5):
-        x, y = mpf(rng.uniform(0, 2)) * K, mpf(rng.uniform(-1, 1)) * K
-        cx, sx, dx = (mp.ellipfun(f, x, m=M_HALF) for f in ('cn', 'sn', 'dn'))
-        cy, sy, dy = (mp.ellipfun(f, y, m=M_HALF) for f in ('cn', 'sn', 'dn'))
-        den = 1 - dx ** 2 * sy ** 2
-        ref = mpc(cx * cy / den, -sx * dx * sy * dy / den)
-        assert abs(cn(mpc(x, y)) - ref) < mpf(10) ** -50
-    # conformal: corners, centre, edge midpoints, and conformality (Cauchy-Riemann)
-    s = 1 / SQRT2
-    for (x, y), (u, v) in (((1, 1), (s, s)), ((-1, 1), (-s, s)), ((1, -1), (s, -s)),
-                           ((1, 0), (1, 0)), ((0, -1), (0, -1))):
-        uu, vv = conformal_s2d(mpf(x), mpf(y))
-        assert abs(uu - u) + abs(vv - v) < mpf(10) ** -50, (x, y, uu, vv)
-    (a, b), (c, d) = jac_s2d('conformal', mpf('0.3'), mpf('-0.55'))
-    assert abs(a - d) + abs(b + c) < mpf(10) ** -30
-    # every disc <-> square pair: corners, axes and round trips
-    for name, (d2s, s2d) in METHODS.items():
-        for _ in range(20):
-            x, y = mpf(rng.uniform(-1, 1)), mpf(rng.uniform(-1, 1))
-            u, v = s2d(x, y)
-            assert u * u + v * v <= 1 + mpf(10) ** -50
-            xx, yy = d2s(u, v)
-            assert abs(xx - x) + abs(yy - y) < mpf(10) ** -40, (name, x, y, xx, yy)
-        u, v = s2d(mpf(1), mpf(-1))
-        assert abs(u - s) + abs(v + s) < mpf(10) ** -50, name
-        u, v = s2d(mpf('0.5'), mpf(0))
-        assert abs(v) < mpf(10) ** -50, name
-    # stretch keeps rays in every quadrant (the corrected sign)
-    for u, v in ((-0.3, 0.4), (0.3, -0.4), (-0.3, -0.4)):
-        x, y = stretch_d2s(mpf(u), mpf(v))
-        assert x * u > 0 and y * v > 0 and abs(x * v - y * u) < mpf(10) ** -50
-    # Shirley is equal-area: |det J| = 4/pi
-    (a, b), (c, d) = jac_s2d('shirley', mpf('0.3'), mpf('-0.55'))
-    assert abs(abs(a * d - b * c) - PI / 4) < mpf(10) ** -30
-    # the oblique aspect against Snyder's formulas (PROJ laea, aeqd, stere; R = 1)
-    for lat0, lon0 in ((45, 10), (-30, 120), (0, -60)):
-        for _ in range(10):
-            lon, lat = rng.uniform(-math.pi, math.pi), math.asin(rng.uniform(-1, 1))
-            p0, l0 = mp.radians(lat0), mp.radians(lon0)
-            cosc = mp.sin(p0) * mp.sin(lat) + mp.cos(p0) * mp.cos(lat) * mp.cos(lon - l0)
-            ex = mp.cos(lat) * mp.sin(lon - l0)
-            ny = mp.cos(p0) * mp.sin(lat) - mp.sin(p0) * mp.cos(lat) * mp.cos(lon - l0)
-            cc = mp.acos(cosc)
-            kp = {'lambert': mp.sqrt(2 / (1 + cosc)), 'equidistant': cc / mp.sin(cc),
-                  'stereographic': 2 / (1 + cosc)}
-            for proj in ('sphere/lambert', 'sphere/equidistant', 'hemisphere/stereographic'):
-                spec = '%s,lat0=%d,lon0=%d' % (proj, lat0, lon0)
-                S = Spec(spec)
-                o = forward(S, lon, lat)
-                if o is None:
-                    assert cosc < 0
-                    continue
-                scale = {'lambert': 2, 'equidistant': PI, 'stereographic': 2}[S.proj]
-                k = kp[S.proj]
-                assert abs(o.a * scale - k * ex) + abs(o.b * scale - k * ny) < mpf(10) ** -40, \
-                    (spec, lon, lat)
-                back = inverse(S, o.a, o.b, check=False)
-                assert abs(mp.cos(back.b) * mp.cos(back.a) - mp.cos(lat) * mp.cos(lon)) + \
-                    abs(mp.cos(back.b) * mp.sin(back.a) - mp.cos(lat) * mp.sin(lon)) + \
-                    abs(mp.sin(back.b) - mp.sin(lat)) < mpf(10) ** -40
-    # the fold maps are involutions that move the diamond onto the rest of the square
-    for q, (x, y) in ((1, (0.2, 0.3)), (2, (-0.2, 0.3)), (3, (-0.2, -0.3)), (4, (0.2, -0.3))):
-        fx, fy = fold(q, mpf(x), mpf(y))
-        assert quadrant(fx, fy) == q and abs(fx) + abs(fy) >= 1 and max(abs(fx), abs(fy)) <= 1
-        assert fold(q, fx, fy) == (mpf(x), mpf(y))
+    oracle.self_check()
 
 
 def round_trip_check(spec, blocks):
@@ -1197,49 +650,15 @@ def round_trip_check(spec, blocks):
 
 
 def forward_unchecked(S, a, b):
-    """forward() for mpf inputs (the round-trip check); domain decided in mp."""
-    if S.layout == 'disc':
-        x, y = METHODS[S.method][0](a, b)
-        return Out(x, y)
-    # clamp rounding spill-over of |lat| at the poles
-    b = max(-HALF_PI, min(HALF_PI, b))
-    S2 = S
-    o = _forward_mp(S2, a, b)
-    return o
+    """The forward map of mpf inputs (the round-trip check): domain decided in mp, with the
+    oracle's clamps (forward_parts(clamp=True)); a southern quincuncial point lists every fold."""
+    if S.layout != 'disc':
+        b = max(-HALF_PI, min(HALF_PI, b))  # rounding spill-over of |lat| at the poles
+    P = forward_parts(S, a, b, clamp=True)
+    if S.layout != 'quincuncial' or P.north:
+        return Out(P.a, P.b)
+    return Out(P.a, P.b, alts=[fold(q, P.x, P.y) for q in (1, 2, 3, 4)])
 
-
-def _forward_mp(S, lon, lat):
-    if S.center == 'south':
-        lat = -lat
-    if S.rot:
-        lam, theta = rotate_fwd(S, lon, lat)
-        north = mp.cos(theta) >= -mpf(10) ** -40
-    else:
-        lam, theta = lon, HALF_PI - lat
-        north = lat >= -mpf(10) ** -40
-    if S.layout in ('hemisphere', 'sphere'):
-        hemi = S.layout == 'hemisphere'
-        r = radius(S.proj, theta, hemi, S.beta)
-        u, v = r * mp.sin(lam), -r * mp.cos(lam)
-        if not S.method:
-            return Out(u, v)
-        if u * u + v * v > 1:
-            u, v = u / mp.hypot(u, v), v / mp.hypot(u, v)
-        x, y = METHODS[S.method][0](u, v)
-        return Out(x, y)
-    if not north:
-        theta = PI - theta
-    theta = min(theta, HALF_PI)
-    lam = lam + PI / 4
-    r = min(mpf(1), radius(S.proj, theta, True, S.beta))
-    u, v = r * mp.sin(lam), -r * mp.cos(lam)
-    sx, sy = METHODS[S.method][0](u, v)
-    x, y = (sx + sy) / 2, (sy - sx) / 2
-    if north:
-        return Out(x, y)
-    alts = [fold(q, x, y) for q in (1, 2, 3, 4)]
-    fx, fy = fold(quadrant(x, y), x, y)
-    return Out(fx, fy, alts=alts)
 
 
 def chord(lon1, lat1, lon2, lat2):

@@ -1,19 +1,22 @@
 #!/usr/bin/env python3
 """Independent truth for Tissot's indicatrix of sds mappings: mpmath, 50 digits, mpmath.diff.
 
-Regenerate (from the repository root; about a minute; needs only python3 + mpmath):
+Regenerate (from the repository root; needs only python3 + mpmath): `make golden` (every golden
+file), or this file alone:
 
     python3 tests/golden/gen_tissot.py
 
-Nothing here calls our own code. Every forward map is written again in mpmath from M. Lambers,
-"Mappings between Sphere, Disc, and Square", JCGT 5(2), 2016 (sections 2, 3 and 4) with the
-conventions of DESIGN.md: disc polar angle phi = lon - pi/2 (u = r sin lon, v = -r cos lon),
-hemisphere scalings, center=south (lat -> -lat), the oblique aspect lat0/lon0 (one rotation of the
-unit vector, PROJ's +lat_0 +lon_0), the quincuncial layout (lon + pi/4, rotate by -45 degrees and
-scale by 1/sqrt 2, fold the south by quadrant with ties to the non-negative side), radial
-stretching with the paper's sign error corrected, the squircle inverse rationalised, and the
-conformal disc -> square map as the inverse of the paper's square -> disc formula with mpmath's
-complex cn (seeded by mpmath's complex F(acos w | 1/2), polished by Newton). The Jacobian is
+Nothing here calls our own code. The forward maps are those of the reference oracle,
+tests/golden/oracle.py (written in mpmath from M. Lambers, "Mappings between Sphere, Disc, and
+Square", JCGT 5(2), 2016, sections 2, 3 and 4, with the conventions of docs/conventions.md: disc
+polar angle phi = lon - pi/2 (u = r sin lon, v = -r cos lon), hemisphere scalings, center=south
+(lat -> -lat), the oblique aspect lat0/lon0 (one rotation of the unit vector, PROJ's +lat_0
++lon_0), the quincuncial layout (lon + pi/4, rotate by -45 degrees and scale by 1/sqrt 2, fold the
+south by quadrant with ties to the non-negative side), radial stretching with the paper's sign
+error corrected, the squircle inverse rationalised, and the conformal disc -> square map as the
+inverse of the paper's square -> disc formula with mpmath's complex cn, by Newton's method). The
+oracle evaluates its constants at the working precision and its formulas extend smoothly a
+rounding beyond the closed domain, which is what a difference quotient needs. The Jacobian is
 mpmath.diff (its 'step' method: a difference quotient at twice the working precision with a step
 of 2^-(prec+10), i.e. about 1e-54: exact to far more digits than we keep).
 
@@ -23,7 +26,7 @@ per unit on the disc; columns E (east, or u) and N (north, or v). Then, with J =
     h = |N|, k = |E|, s = |det J|, a >= b the singular values of J, theta' = atan2(s, |E.N|),
     omega = 2 asin((a - b)/(a + b)), D_A = s / R, D_I = a / b
 
-(R = target area / source area, DESIGN.md "Distortion").
+(R = target area / source area, docs/conventions.md "Distortion"; oracle.Spec.area_ratio).
 
 Kinds of points (one block per spec and kind):
 
@@ -61,195 +64,26 @@ import sys
 import time
 
 import mpmath as mp
-from mpmath import mpf, mpc
+from mpmath import mpf
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+import oracle  # noqa: E402
 
 DPS = 50
 mp.mp.dps = DPS
-HERE = os.path.dirname(os.path.abspath(__file__))
 SIG = 20
 
 
 # ---------------------------------------------------------------------------------------------
-# disc -> square (paper section 2), mpmath. Constants are evaluated at the working precision
-# (mp.pi is lazy), which mpmath.diff raises.
+# the maps: tests/golden/oracle.py (its functions use the working precision, which mpmath.diff
+# raises, and extend smoothly a rounding beyond the closed domain)
 # ---------------------------------------------------------------------------------------------
 
-def sgn(x):
-    return mpf(1) if x >= 0 else mpf(-1)
-
-
-def d2s_stretch(u, v):
-    # rays kept: |u| >= |v|: (sgn(u) r, r v/|u|); else (r u/|v|, sgn(v) r)
-    r = mp.sqrt(u * u + v * v)
-    if r == 0:
-        return mpf(0), mpf(0)
-    if abs(u) >= abs(v):
-        return sgn(u) * r, r * v / abs(u)
-    return r * u / abs(v), sgn(v) * r
-
-
-def d2s_shirley(u, v):
-    r = mp.sqrt(u * u + v * v)
-    if r == 0:
-        return mpf(0), mpf(0)
-    if abs(u) >= abs(v):
-        return sgn(u) * r, 4 / mp.pi * r * mp.atan(v / abs(u))
-    return 4 / mp.pi * r * mp.atan(u / abs(v)), sgn(v) * r
-
-
-def d2s_squircle(u, v):
-    # The paper's w = sgn(uv)/sqrt2 sqrt(A - sqrt(A (A - 4u^2v^2))), (x, y) = (w/v, w/u), A = u^2+v^2,
-    # with A - sqrt(A(A - 4u^2v^2)) = 4u^2v^2 / (1 + sqrt(1 - q)), q = 4u^2v^2/A (same function).
-    a = u * u + v * v
-    if a == 0:
-        return mpf(0), mpf(0)
-    q = 4 * u * u * v * v / a
-    g = mp.sqrt(2 / (1 + mp.sqrt(1 - q)))
-    return u * g, v * g
-
-
-def d2s_elliptical(u, v):
-    s2 = mp.sqrt(2)
-    x = (mp.sqrt(2 + u * u - v * v + 2 * s2 * u) - mp.sqrt(2 + u * u - v * v - 2 * s2 * u)) / 2
-    y = (mp.sqrt(2 - u * u + v * v + 2 * s2 * v) - mp.sqrt(2 - u * u + v * v - 2 * s2 * v)) / 2
-    return x, y
-
-
-def _cn_sn_dn(z):
-    m = mpf(1) / 2
-    return (mp.ellipfun('cn', z, m=m), mp.ellipfun('sn', z, m=m), mp.ellipfun('dn', z, m=m))
-
-
-def s2d_conformal(x, y):
-    """The paper's square -> disc: x' = (x - y)/2, y' = (x + y)/2, w = cn(K(1 - x') - i K y')."""
-    K = mp.ellipk(mpf(1) / 2)
-    xp, yp = (x - y) / 2, (x + y) / 2
-    w = mp.ellipfun('cn', mpc(K * (1 - xp), -K * yp), m=mpf(1) / 2)
-    s2 = mp.sqrt(2)
-    return (w.real + w.imag) / s2, (w.imag - w.real) / s2
-
-
-def d2s_conformal(u, v):
-    """Solve s2d_conformal(x, y) = (u, v): cn(z) = w, w = ((u - v) + i (u + v))/sqrt 2."""
-    K = mp.ellipk(mpf(1) / 2)
-    s2 = mp.sqrt(2)
-    w = mpc((u - v) / s2, (u + v) / s2)
-    z = mp.ellipf(mp.acos(w), mpf(1) / 2)
-    goal = mpf(2) ** (-mp.mp.prec + 8)
-    for _ in range(60):
-        c, s, d = _cn_sn_dn(z)
-        f = c - w
-        z = z + f / (s * d)  # d cn / dz = -sn dn
-        if abs(f) <= goal * (1 + abs(w)):
-            break
-    else:
-        raise RuntimeError("conformal inverse did not converge at %s %s" % (u, v))
-    xp, yp = 1 - z.real / K, -z.imag / K
-    return xp + yp, yp - xp
-
-
-D2S = {'stretch': d2s_stretch, 'shirley': d2s_shirley, 'squircle': d2s_squircle,
-       'elliptical': d2s_elliptical, 'conformal': d2s_conformal}
-
-
-# ---------------------------------------------------------------------------------------------
-# sphere -> disc (paper section 3) and the layouts (section 4, DESIGN.md)
-# ---------------------------------------------------------------------------------------------
-
-def radius(proj, theta, hemi, beta):
-    if proj == 'lambert':
-        return mp.sin(theta / 2) * (mp.sqrt(2) if hemi else 1)
-    if proj == 'stereographic':
-        return mp.tan(theta / 2)
-    if proj == 'harmonic-mean':
-        return mp.tan(theta / 4) * (1 / (mp.sqrt(2) - 1) if hemi else 1)
-    if proj == 'mixture':
-        t = mp.tan(theta / 2)
-        return mp.sqrt(1 + beta) * t / mp.sqrt(1 + beta * t * t)
-    if proj == 'equidistant':
-        return theta / mp.pi * (2 if hemi else 1)
-    raise ValueError(proj)
-
-
-class Spec:
-    def __init__(self, text):
-        self.text = text
-        parts = text.split(',')
-        path = parts[0].split('/')
-        self.layout = path[0]
-        self.proj = self.method = None
-        if self.layout == 'disc':
-            self.method = path[1]
-        else:
-            self.proj = path[1]
-            self.method = path[2] if len(path) > 2 else None
-        self.beta = mpf('0.4')
-        self.south = False
-        self.lat0, self.lon0 = '90', '0'
-        for opt in parts[1:]:
-            key, val = opt.split('=')
-            if key == 'beta':
-                self.beta = mpf(val)
-            elif key == 'center':
-                self.south = val == 'south'
-            elif key == 'lat0':
-                self.lat0 = val  # decimal strings: the spec's value, as the user wrote it
-            elif key == 'lon0':
-                self.lon0 = val
-        self.oblique = (float(self.lat0), float(self.lon0)) != (90.0, 0.0)
-        self.domain = {'disc': 'disc', 'hemisphere': 'hemisphere'}.get(self.layout, 'sphere')
-        self.codomain = 'square' if (self.method or self.layout == 'quincuncial') else 'disc'
-        source = {'disc': 1, 'hemisphere': 2, 'sphere': 4}[self.domain]   # times pi
-        target = {'disc': mp.pi, 'square': mpf(4)}[self.codomain]
-        self.area_ratio = lambda: target / (source * mp.pi) if self.codomain == 'square' else mpf(1) / source
-
-
-def to_centre(S, lon, lat):
-    """(lon, lat) -> (lam, theta): longitude and colatitude in the frame of the map centre."""
-    if S.south:
-        lat = -lat
-    if not S.oblique:
-        return lon, mp.pi / 2 - lat
-    # the point as a unit vector in a frame whose x axis points at lon0; rotate the centre to +z
-    p0, l0 = mp.radians(mpf(S.lat0)), mp.radians(mpf(S.lon0))
-    X, Y, Z = mp.cos(lat) * mp.cos(lon - l0), mp.cos(lat) * mp.sin(lon - l0), mp.sin(lat)
-    x = mp.sin(p0) * X - mp.cos(p0) * Z
-    y = Y
-    z = mp.cos(p0) * X + mp.sin(p0) * Z
-    return mp.atan2(y, x), mp.atan2(mp.hypot(x, y), z)
-
-
-def quadrant_fold(x, y):
-    if x >= 0 and y >= 0:
-        return 1 - y, 1 - x
-    if x < 0 and y >= 0:
-        return y - 1, x + 1
-    if x < 0 and y < 0:
-        return -1 - y, -1 - x
-    return y + 1, x - 1
-
-
-def forward(S, p, q):
-    """The forward map at mp inputs (lon, lat radians, or u, v); no domain checks (the derivative
-    steps may leave the closed domain by 1e-54: the formulas extend smoothly)."""
-    if S.layout == 'disc':
-        return D2S[S.method](p, q)
-    lam, theta = to_centre(S, p, q)
-    if S.layout == 'quincuncial':
-        north = theta <= mp.pi / 2
-        if not north:
-            theta = mp.pi - theta
-        lam = lam + mp.pi / 4
-        r = radius(S.proj, theta, True, S.beta)
-        u, v = r * mp.sin(lam), -r * mp.cos(lam)
-        sx, sy = D2S[S.method](u, v)
-        x, y = (sx + sy) / 2, (sy - sx) / 2
-        return (x, y) if north else quadrant_fold(x, y)
-    r = radius(S.proj, theta, S.layout == 'hemisphere', S.beta)
-    u, v = r * mp.sin(lam), -r * mp.cos(lam)
-    if S.method:
-        return D2S[S.method](u, v)
-    return u, v
+Spec = oracle.Spec
+to_centre = oracle.to_centre
+forward = oracle.forward_map
 
 
 # ---------------------------------------------------------------------------------------------
@@ -380,7 +214,7 @@ def sphere_points(S, rng):
                     rim.append((lon, -sign * 1e-9, (0, 0)))
             blocks['rim'] = rim
     else:
-        p0, l0 = math.radians(float(S.lat0)), math.radians(float(S.lon0))
+        p0, l0 = math.radians(S.lat0_deg), math.radians(S.lon0_deg)
         if S.method not in ('stretch', 'shirley'):
             # (with a piecewise method the centre has no derivative: f64 rounding picks the piece)
             blocks['centre'] = [(l0, p0, (0, 0))]
@@ -460,35 +294,13 @@ def self_check():
     S = Spec('hemisphere/lambert/shirley')
     t = indicatrix(*jacobian(S, 0.4, 0.3), S.area_ratio())
     assert abs(t[2] - 1) < mpf(10) ** -40, t
-    # conformal: D_I = 1, and the inverse solves the paper's square -> disc formula
+    # conformal: D_I = 1
     for u, v in ((0.3, 0.2), (-0.6, 0.5), (0.1, -0.9)):
-        x, y = d2s_conformal(mpf(u), mpf(v))
-        assert abs(x) <= 1 and abs(y) <= 1
-        uu, vv = s2d_conformal(x, y)
-        assert abs(uu - u) + abs(vv - v) < mpf(10) ** -45, (u, v, uu, vv)
         S = Spec('disc/conformal')
         t = indicatrix(*jacobian(S, u, v), S.area_ratio())
         assert abs(t[3] - 1) < mpf(10) ** -40, t
-    # Cross-check with the other engineer's independent golden maps when they are there.
-    try:
-        sys.path.insert(0, HERE)
-        import gen_golden as gg  # noqa: E402
-        mp.mp.dps = DPS
-    except Exception:
-        return
-    rng = random.Random(5)
-    for spec in ('quincuncial/mixture/squircle', 'sphere/equidistant/elliptical',
-                 'quincuncial/lambert/shirley,lat0=48.2,lon0=16.4', 'hemisphere/stereographic/conformal'):
-        S, G = Spec(spec), gg.Spec(spec)
-        for _ in range(5):
-            lon, lat = rng.uniform(-3, 3), math.asin(rng.uniform(0.05, 0.95))
-            if spec.startswith('quincuncial') and rng.random() < 0.5:
-                lat = -lat
-            with mp.workdps(gg.DPS):
-                want = gg.forward(G, lon, lat)
-            got = forward(S, mpf(lon), mpf(lat))
-            assert abs(got[0] - want.a) + abs(got[1] - want.b) < mpf(10) ** -40, (spec, lon, lat, got, want.a, want.b)
-        mp.mp.dps = DPS
+    # the oracle's own checks (independent formulas, round trips) at this precision
+    oracle.self_check()
 
 
 def main():

@@ -1,0 +1,861 @@
+"""The reference oracle: every sds mapping written again in mpmath, for the golden data.
+
+One module, used by every generator of golden data (tests/golden/gen_golden.py for the mappings,
+tests/golden/gen_tissot.py for Tissot's indicatrix; `make golden` runs them all). Nothing here
+calls our own code (the package sds or the Rust core): each map is written from its mathematical
+definition in M. Lambers, "Mappings between Sphere, Disc, and Square", JCGT 5(2), 2016, with the
+conventions of docs/conventions.md. Needs only python3 + mpmath.
+
+Precision: every function works at mpmath's current working precision (the caller sets
+`mp.mp.dps`; gen_golden uses 60 digits, gen_tissot 50, and mpmath.diff raises it further). The
+constants (pi, sqrt 2, K) are evaluated at that precision, never frozen at import, so a derivative
+by mpmath.diff sees a function accurate to its own precision.
+
+Adding a disc <-> square method means writing its pair `NAME_d2s(u, v) -> (x, y)`,
+`NAME_s2d(x, y) -> (u, v)` and one row of METHODS; adding a projection means its pair
+`NAME_r(theta, beta) -> r`, `NAME_theta(r, beta) -> theta` and one row of PROJECTIONS. Everything
+else here (layouts, aspects, folds, the generators' point sets) reads the tables.
+
+Names (stable: generators and tests import them)
+-----------------------------------------------
+
+Constants at the working precision: `pi()`, `half_pi()`, `sqrt2()`, `ellip_k()` (K(m = 1/2)),
+`M_HALF` (the parameter m = k^2 = 1/2 of the conformal map).
+
+disc <-> square (section 2), each for a point of its closed domain (it extends smoothly a
+rounding beyond, which mpmath.diff needs); d2s: (u, v) -> (x, y), s2d: (x, y) -> (u, v):
+
+  stretch_d2s, stretch_s2d          radial stretching, the paper's sign error corrected: rays kept
+  shirley_d2s, shirley_s2d          Shirley-Chiu concentric map, per ray
+  squircle_d2s, squircle_s2d        Fernandez-Guasti squircle (disc -> square rationalised: the
+                                    printed form needs hundreds of digits next to the axes)
+  elliptical_d2s, elliptical_s2d    elliptical arc map, the paper's formulas as printed (at 50+
+                                    digits their cancellation costs nothing we keep)
+  conformal_d2s, conformal_s2d      Schwarz-Christoffel map; s2d is the paper's formula with
+                                    mpmath's complex cn, d2s solves it by Newton's method on
+                                    cn(z) = w seeded with the paper's acos/F formula
+                                    (conformal_seed) and checks the result
+  cn(z)                             Jacobi cn(z | 1/2), complex argument
+  METHODS[name]                     Method(d2s, s2d, singular_corners, piecewise): singular_corners
+                                    says the map is square-root singular at the square's corners
+                                    (+-1, +-1) <-> (+-1/sqrt2, +-1/sqrt2); piecewise that it is
+                                    defined per ray with a kink on the diagonals (tie |u| >= |v|:
+                                    the u piece)
+  SINGULAR_METHODS, PIECEWISE_METHODS   the names with those properties, in table order
+  jac_s2d(method, x, y), cond_d2s(method, x, y)   Jacobian of square -> disc (central
+                                    differences, h = 1e-22) and ||J||_inf of disc -> square there
+
+sphere <-> disc (section 3); theta is the colatitude from the map's centre, r the disc radius:
+
+  NAME_r(theta, beta), NAME_theta(r, beta)   for NAME in lambert, stereographic, harmonic_mean,
+                                    mixture, equidistant: the whole-sphere radius (for the
+                                    hemisphere-only projections: their hemisphere radius) and its
+                                    inverse; beta is the mixture's parameter (ignored elsewhere)
+  PROJECTIONS[name]                 Projection(r, theta, hemi_scale, whole_sphere): hemi_scale()
+                                    is the factor that puts the equator onto the unit circle
+                                    (sqrt 2, 1/(sqrt 2 - 1), 2, or 1), whole_sphere whether
+                                    sphere/NAME exists
+  radius(proj, theta, hemi, beta), colatitude(proj, r, hemi, beta)   with the hemisphere scaling
+  hemi_scale(proj)
+
+layouts and aspects (section 4 and docs/conventions.md):
+
+  Spec(text)                        a parsed spec: layout ('disc', 'hemisphere', 'sphere' (also
+                                    for pole-at-border), 'quincuncial'), proj, method, beta,
+                                    center ('north'/'south'), rot (lat0/lon0 given and not the
+                                    north pole), lat0, lon0 (radians), C, E, N (the centre and its
+                                    east and north unit vectors), plane ('disc'/'square'),
+                                    sphere_input, domain ('disc'/'hemisphere'/'sphere'),
+                                    codomain, south, oblique, area_ratio()
+  to_centre(S, lon, lat) -> (lam, theta)   center=south (lat -> -lat), then the oblique aspect:
+                                    theta the angular distance from the centre, lam = pi - Az
+  rotate_fwd(S, lon, lat), rotate_inv(S, lam, theta)   the oblique rotation and its inverse
+  disc_point(r, lam) -> (u, v)      u = r sin(lam), v = -r cos(lam) (disc angle lam - pi/2)
+  quadrant(x, y), fold(q, x, y)     the quincuncial fold of the southern hemisphere: quadrant by
+                                    value (ties to the non-negative side), fold q an involution
+  to_quincuncial(sx, sy), from_quincuncial(x, y)   the 45-degree turn of the hemisphere square
+  forward_parts(S, lon, lat, clamp=False)   the forward map's stages at mp inputs, no domain
+                                    checks: a Parts with lam, theta, north, r, u, v, sx, sy (the
+                                    disc -> square output), x, y (before the fold) and a, b (the
+                                    result)
+  forward_map(S, p, q) -> (a, b)    the forward map at mp inputs (lon, lat or u, v), no domain
+                                    checks (what Tissot's Jacobian differentiates)
+  forward(S, a, b) -> Out | None    the exact forward map of an f64 input, with the domain
+                                    decided exactly and the facts of the point (seam images,
+                                    conditioning data); inverse(S, a, b, check=True) likewise
+  disc_point_to_sphere(S, u, v, south=False)   the sphere point of a disc point (as floats)
+  wrap_lon, in_disc_exact, in_disc_f64, in_disc_f32, in_square, f32, finite
+  self_check()                      the oracle against independent formulas (Snyder's oblique
+                                    formulas, the real-function form of the complex cn,
+                                    conformality, equal area, round trips, the folds)
+"""
+import math
+import random
+import struct
+from collections import namedtuple
+from fractions import Fraction
+
+import mpmath as mp
+from mpmath import mpf, mpc
+
+M_HALF = mpf(1) / 2  # parameter m = k^2 of the conformal map, k = 1/sqrt 2
+
+_CONST = {}
+
+
+def _const(name, make):
+    key = (name, mp.mp.prec)
+    v = _CONST.get(key)
+    if v is None:
+        v = _CONST[key] = make()
+    return v
+
+
+def pi():
+    return +mp.pi
+
+
+def half_pi():
+    return _const('half_pi', lambda: mp.pi / 2)
+
+
+def sqrt2():
+    return _const('sqrt2', lambda: mp.sqrt(2))
+
+
+def ellip_k():
+    return _const('K', lambda: mp.ellipk(M_HALF))
+
+
+def sign(x):
+    return mp.sign(x)
+
+
+# ---------------------------------------------------------------------------------------------
+# disc <-> square (paper section 2)
+# ---------------------------------------------------------------------------------------------
+
+def stretch_d2s(u, v):
+    # Rays are kept: (x, y) = (u, v) r / max(|u|, |v|)  (i.e. y = r v/|u| for |u| >= |v|).
+    m = max(abs(u), abs(v))
+    if m == 0:
+        return mpf(0), mpf(0)
+    f = mp.sqrt(u * u + v * v) / m
+    return u * f, v * f
+
+
+def stretch_s2d(x, y):
+    # (u, v) = (x, y) max(|x|, |y|) / t  (i.e. v = |x| y / t for |x| >= |y|).
+    m = max(abs(x), abs(y))
+    if m == 0:
+        return mpf(0), mpf(0)
+    f = m / mp.sqrt(x * x + y * y)
+    return x * f, y * f
+
+
+def shirley_d2s(u, v):
+    r = mp.sqrt(u * u + v * v)
+    if r == 0:
+        return mpf(0), mpf(0)
+    if abs(u) >= abs(v):
+        return mp.sign(u) * r, 4 / mp.pi * r * mp.atan(v / abs(u))
+    return 4 / mp.pi * r * mp.atan(u / abs(v)), mp.sign(v) * r
+
+
+def shirley_s2d(x, y):
+    if x == 0 and y == 0:
+        return mpf(0), mpf(0)
+    if abs(x) >= abs(y):
+        a = mp.pi / 4 * y / abs(x)
+        return x * mp.cos(a), abs(x) * mp.sin(a)
+    a = mp.pi / 4 * x / abs(y)
+    return abs(y) * mp.sin(a), y * mp.cos(a)
+
+
+def squircle_s2d(x, y):
+    # (u, v) = (x, y) sqrt(x^2 + y^2 - x^2 y^2) / sqrt(x^2 + y^2)
+    t2 = x * x + y * y
+    if t2 == 0:
+        return mpf(0), mpf(0)
+    f = mp.sqrt(x * x + y * y - x * x * y * y) / mp.sqrt(t2)
+    return x * f, y * f
+
+
+def squircle_d2s(u, v):
+    # (x, y) = (u, v) sqrt(2 / (1 + sqrt(1 - 4 u^2 v^2 / (u^2 + v^2)))): the paper's w/v, w/u with
+    # the difference A - sqrt(A (A - 4u^2v^2)) rationalised (the printed form needs hundreds of
+    # digits near the axes for tiny inputs such as v = 1e-300).
+    a = u * u + v * v
+    if a == 0:
+        return mpf(0), mpf(0)
+    q = 4 * u * u * v * v / a
+    g = mp.sqrt(2 / (1 + mp.sqrt(max(mpf(0), 1 - q))))
+    return u * g, v * g
+
+
+def elliptical_s2d(x, y):
+    return x * mp.sqrt(1 - y * y / 2), y * mp.sqrt(1 - x * x / 2)
+
+
+def elliptical_d2s(u, v):
+    # The paper's formulas as printed (Fong 2015); at 50+ digits the cancellations are harmless:
+    # the radicands are >= ~1e-17 for any f64 point of the disc, their error ~1e-60.
+    s2 = sqrt2()
+
+    def half_root(a):
+        return mp.sqrt(max(mpf(0), a)) / 2
+    x = half_root(2 + u * u - v * v + 2 * s2 * u) - half_root(2 + u * u - v * v - 2 * s2 * u)
+    y = half_root(2 - u * u + v * v + 2 * s2 * v) - half_root(2 - u * u + v * v - 2 * s2 * v)
+    return x, y
+
+
+def cn(z):
+    return mp.ellipfun('cn', z, m=M_HALF)
+
+
+def conformal_s2d(x, y):
+    # Paper, section 2.5: x' = x/2 - y/2, y' = x/2 + y/2, w = cn(K(1 - x') - i K y'),
+    # u = (Re w + Im w)/sqrt 2, v = (Im w - Re w)/sqrt 2.  mpmath's cn is complex-capable.
+    if x == 0 and y == 0:
+        return mpf(0), mpf(0)
+    K, s2 = ellip_k(), sqrt2()
+    xp = x / 2 - y / 2
+    yp = x / 2 + y / 2
+    w = cn(mpc(K * (1 - xp), -K * yp))
+    return (w.real + w.imag) / s2, (w.imag - w.real) / s2
+
+
+def conformal_seed(u, v):
+    # The paper's disc -> square formulas (Lee 1976), evaluated in mpmath: a seed only.
+    K, s2 = ellip_k(), sqrt2()
+    up = (u - v) / s2
+    vp = (u + v) / s2
+    a = up * up + vp * vp
+    b = up * up - vp * vp
+    t = mp.sqrt((1 + a * a) ** 2 - 4 * b * b)
+    uu = 1 + 2 * b - a * a
+
+    def acos_clamped(c):
+        return mp.acos(max(mpf(-1), min(mpf(1), c)))
+    alpha = acos_clamped((2 * a - t) / uu) if uu != 0 else half_pi()
+    beta = acos_clamped(uu / (2 * a + t))
+    xp = mp.sign(up) * (1 - mp.ellipf(alpha, M_HALF) / (2 * K))
+    yp = mp.sign(vp) * mp.ellipf(beta, M_HALF) / (2 * K)
+    return xp + yp, yp - xp
+
+
+_conformal_seed = conformal_seed  # the earlier name
+
+
+def conformal_d2s(u, v):
+    """Solve conformal_s2d(x, y) = (u, v): Newton on cn(z) = w, z = K(1 - x') - i K y'.
+
+    Converges to 6 digits short of the working precision and checks the result (inside the
+    square, and mapped forward again onto (u, v))."""
+    if u == 0 and v == 0:
+        return mpf(0), mpf(0)
+    K, s2 = ellip_k(), sqrt2()
+    w = mpc((u - v) / s2, (u + v) / s2)
+    x0, y0 = conformal_seed(u, v)
+    z = mpc(K * (1 - (x0 - y0) / 2), -K * (x0 + y0) / 2)
+    goal = mpf(10) ** (-(mp.mp.dps - 6))
+    for _ in range(40):
+        f = cn(z) - w
+        if abs(f) < goal:
+            break
+        d = -mp.ellipfun('sn', z, m=M_HALF) * mp.ellipfun('dn', z, m=M_HALF)
+        z = z - f / d
+    else:
+        raise RuntimeError("conformal inverse did not converge at (%s, %s)" % (u, v))
+    xp = 1 - z.real / K
+    yp = -z.imag / K
+    x, y = xp + yp, yp - xp
+    assert abs(x) <= 1 + mpf(10) ** -40 and abs(y) <= 1 + mpf(10) ** -40, (u, v, x, y)
+    uu, vv = conformal_s2d(x, y)
+    assert abs(uu - u) + abs(vv - v) < mpf(10) ** -45, (u, v, x, y, uu, vv)
+    return x, y
+
+
+Method = namedtuple('Method', 'd2s s2d singular_corners piecewise')
+
+METHODS = {
+    'stretch': Method(stretch_d2s, stretch_s2d, singular_corners=False, piecewise=True),
+    'shirley': Method(shirley_d2s, shirley_s2d, singular_corners=False, piecewise=True),
+    'squircle': Method(squircle_d2s, squircle_s2d, singular_corners=True, piecewise=False),
+    'elliptical': Method(elliptical_d2s, elliptical_s2d, singular_corners=True, piecewise=False),
+    'conformal': Method(conformal_d2s, conformal_s2d, singular_corners=True, piecewise=False),
+}
+METHOD_NAMES = tuple(METHODS)
+SINGULAR_METHODS = tuple(n for n, m in METHODS.items() if m.singular_corners)
+PIECEWISE_METHODS = tuple(n for n, m in METHODS.items() if m.piecewise)
+
+
+def jac_s2d(method, x, y):
+    """Jacobian of square -> disc at (x, y), central differences (h = 1e-22)."""
+    s2d = METHODS[method].s2d
+    h = mpf(10) ** -22
+    ua, va = s2d(x + h, y)
+    ub, vb = s2d(x - h, y)
+    uc, vc = s2d(x, y + h)
+    ud, vd = s2d(x, y - h)
+    return ((ua - ub) / (2 * h), (uc - ud) / (2 * h)), ((va - vb) / (2 * h), (vc - vd) / (2 * h))
+
+
+def cond_d2s(method, x, y):
+    """||J||_inf of disc -> square at the disc point whose image is (x, y): ||inverse of J_s2d||."""
+    (a, b), (c, d) = jac_s2d(method, x, y)
+    det = a * d - b * c
+    if det == 0:
+        return mp.inf
+    return max(abs(d) + abs(b), abs(c) + abs(a)) / abs(det)
+
+
+# ---------------------------------------------------------------------------------------------
+# sphere <-> disc (paper section 3): radius of the colatitude and its inverse
+# ---------------------------------------------------------------------------------------------
+
+def lambert_r(theta, beta=None):
+    return mp.sin(theta / 2)
+
+
+def lambert_theta(r, beta=None):
+    return 2 * mp.asin(min(mpf(1), r))
+
+
+def stereographic_r(theta, beta=None):
+    return mp.tan(theta / 2)
+
+
+def stereographic_theta(r, beta=None):
+    return 2 * mp.atan(r)
+
+
+def harmonic_mean_r(theta, beta=None):
+    return mp.tan(theta / 4)
+
+
+def harmonic_mean_theta(r, beta=None):
+    return 4 * mp.atan(r)
+
+
+def mixture_r(theta, beta):
+    t = mp.tan(theta / 2)
+    return mp.sqrt(1 + beta) * t / mp.sqrt(1 + beta * t * t)
+
+
+def mixture_theta(r, beta):
+    return 2 * mp.atan(r / mp.sqrt(1 + beta * (1 - r * r)))
+
+
+def equidistant_r(theta, beta=None):
+    return theta / mp.pi
+
+
+def equidistant_theta(r, beta=None):
+    return r * mp.pi
+
+
+Projection = namedtuple('Projection', 'r theta hemi_scale whole_sphere')
+
+PROJECTIONS = {
+    'lambert': Projection(lambert_r, lambert_theta, sqrt2, whole_sphere=True),
+    'stereographic': Projection(stereographic_r, stereographic_theta, lambda: mpf(1),
+                                whole_sphere=False),
+    'harmonic-mean': Projection(harmonic_mean_r, harmonic_mean_theta, lambda: 1 / (sqrt2() - 1),
+                                whole_sphere=True),
+    'mixture': Projection(mixture_r, mixture_theta, lambda: mpf(1), whole_sphere=False),
+    'equidistant': Projection(equidistant_r, equidistant_theta, lambda: mpf(2), whole_sphere=True),
+}
+PROJ_NAMES = tuple(PROJECTIONS)
+WHOLE_SPHERE_PROJS = tuple(n for n, p in PROJECTIONS.items() if p.whole_sphere)
+
+
+def hemi_scale(proj):
+    return PROJECTIONS[proj].hemi_scale()
+
+
+def radius(proj, theta, hemi, beta):
+    """Disc radius of the colatitude theta (hemi: scaled so that the equator is the unit circle)."""
+    row = PROJECTIONS[proj]
+    r = row.r(theta, beta)
+    return r * row.hemi_scale() if hemi else r
+
+
+def colatitude(proj, r, hemi, beta):
+    """Colatitude of the disc radius r."""
+    row = PROJECTIONS[proj]
+    return row.theta(r / row.hemi_scale() if hemi else r, beta)
+
+
+# ---------------------------------------------------------------------------------------------
+# specs and aspects
+# ---------------------------------------------------------------------------------------------
+
+def val_str(x):
+    return repr(float(x))
+
+
+class Spec:
+    def __init__(self, text):
+        self.text = text
+        parts = text.split(',')
+        path = parts[0].split('/')
+        self.layout = 'sphere' if path[0] == 'pole-at-border' else path[0]  # an alias
+        self.proj = None
+        self.method = None
+        if self.layout == 'disc':
+            self.method = path[1]
+        else:
+            self.proj = path[1]
+            if len(path) > 2:
+                self.method = path[2]
+        self.beta = mpf('0.4')
+        self.center = 'north'
+        lat0, lon0 = 90, 0
+        for opt in parts[1:]:
+            key, val = opt.split('=')
+            if key == 'beta':
+                self.beta = mpf(val)
+            elif key == 'center':
+                self.center = val
+            elif key == 'lat0':
+                lat0 = float(val)
+            elif key == 'lon0':
+                lon0 = float(val)
+            else:
+                raise ValueError(opt)
+        self.lat0_deg, self.lon0_deg = lat0, lon0
+        self.rot = not (lat0 == 90 and lon0 == 0)
+        self.south = self.center == 'south'
+        self.oblique = self.rot
+        # plane side of the map: 'disc' or 'square'
+        self.plane = 'square' if (self.method or self.layout == 'quincuncial') else 'disc'
+        self.codomain = self.plane
+        self.sphere_input = self.layout != 'disc'
+        self.domain = {'disc': 'disc', 'hemisphere': 'hemisphere'}.get(self.layout, 'sphere')
+        self._frames = {}
+
+    def _frame(self):
+        """(lat0, lon0, C, E, N) at the working precision."""
+        f = self._frames.get(mp.mp.prec)
+        if f is None:
+            p0 = mp.radians(mpf(val_str(self.lat0_deg)))
+            l0 = mp.radians(mpf(val_str(self.lon0_deg)))
+            C = (mp.cos(p0) * mp.cos(l0), mp.cos(p0) * mp.sin(l0), mp.sin(p0))
+            E = (-mp.sin(l0), mp.cos(l0), mpf(0))
+            N = (-mp.sin(p0) * mp.cos(l0), -mp.sin(p0) * mp.sin(l0), mp.cos(p0))
+            f = self._frames[mp.mp.prec] = (p0, l0, C, E, N)
+        return f
+
+    lat0 = property(lambda self: self._frame()[0])
+    lon0 = property(lambda self: self._frame()[1])
+    C = property(lambda self: self._frame()[2])
+    E = property(lambda self: self._frame()[3])
+    N = property(lambda self: self._frame()[4])
+
+    def area_ratio(self):
+        """R = target area / source area (docs/conventions.md, "Distortion")."""
+        source = {'disc': 1, 'hemisphere': 2, 'sphere': 4}[self.domain]  # times pi
+        if self.codomain == 'square':
+            return mpf(4) / (source * mp.pi)
+        return mpf(1) / source
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def rotate_fwd(S, lon, lat):
+    """(lon, lat) -> (lam, theta) in the frame centred on (lat0, lon0): theta = angular distance
+    c from the centre, lam = pi - Az (Az azimuth from the centre, clockwise from north)."""
+    p = (mp.cos(lat) * mp.cos(lon), mp.cos(lat) * mp.sin(lon), mp.sin(lat))
+    xr, yr, zr = -dot(p, S.N), dot(p, S.E), dot(p, S.C)
+    return mp.atan2(yr, xr), mp.atan2(mp.hypot(xr, yr), zr)
+
+
+def rotate_inv(S, lam, theta):
+    st, ct = mp.sin(theta), mp.cos(theta)
+    xr, yr, zr = st * mp.cos(lam), st * mp.sin(lam), ct
+    p = [-xr * S.N[i] + yr * S.E[i] + zr * S.C[i] for i in range(3)]
+    return mp.atan2(p[1], p[0]), mp.atan2(p[2], mp.hypot(p[0], p[1]))
+
+
+def to_centre(S, lon, lat):
+    """(lon, lat) -> (lam, theta): longitude and colatitude in the frame of the map's centre."""
+    if S.center == 'south':
+        lat = -lat
+    if S.rot:
+        return rotate_fwd(S, lon, lat)
+    return lon, half_pi() - lat
+
+
+def from_centre(S, lam, theta):
+    """The inverse of to_centre (the longitude wrapped into (-pi, pi])."""
+    if S.rot:
+        lon, lat = rotate_inv(S, lam, theta)
+    else:
+        lon, lat = wrap_lon(lam), half_pi() - theta
+    if S.center == 'south':
+        lat = -lat
+    return lon, lat
+
+
+def wrap_lon(lon):
+    # into (-pi, pi]; an exact -pi (rounded) becomes +pi
+    while lon <= -mp.pi + mpf(10) ** -45:
+        lon += 2 * mp.pi
+    while lon > mp.pi + mpf(10) ** -45:
+        lon -= 2 * mp.pi
+    return lon
+
+
+def disc_point(r, lam):
+    """The disc point of radius r and longitude lam: disc angle lam - pi/2."""
+    return r * mp.sin(lam), -r * mp.cos(lam)
+
+
+def disc_longitude(u, v):
+    return mp.atan2(u, -v)
+
+
+# --- the quincuncial layout: the hemisphere square turned by 45 degrees, the south folded ---------
+
+QUINCUNCIAL_TURN = lambda: mp.pi / 4  # noqa: E731  (lam + pi/4 before the hemisphere square)
+
+
+def to_quincuncial(sx, sy):
+    """Hemisphere square point -> quincuncial square (turned by -45 degrees, scaled 1/sqrt 2)."""
+    return (sx + sy) / 2, (sy - sx) / 2
+
+
+def from_quincuncial(x, y):
+    return x - y, x + y
+
+
+def quadrant(x, y):
+    # ties to the non-negative side, by value
+    if x >= 0:
+        return 1 if y >= 0 else 4
+    return 2 if y >= 0 else 3
+
+
+def fold(q, x, y):
+    """The fold of quadrant q: an involution moving the inner diamond onto the rest of the
+    quadrant's corner of the square."""
+    if q == 1:
+        return 1 - y, 1 - x
+    if q == 2:
+        return y - 1, x + 1
+    if q == 3:
+        return -1 - y, -1 - x
+    return y + 1, x - 1
+
+
+# ---------------------------------------------------------------------------------------------
+# the forward map at mp inputs
+# ---------------------------------------------------------------------------------------------
+
+class Parts:
+    """The stages of a forward map at one point."""
+    lam = theta = r = u = v = sx = sy = x = y = None
+    north = True
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def forward_parts(S, p, q, clamp=False, strict=False):
+    """The stages of the forward map at the mp point (p, q) (lon, lat or u, v); no domain checks.
+    clamp (the generators' round-trip checks): the north/south decision tolerates 1e-40, disc
+    points a rounding outside the disc are put back onto its rim, and the quincuncial colatitude
+    and radius are clamped to the hemisphere. strict: a point of the other hemisphere of a
+    hemisphere layout stops after the decision (P.north False, no disc point)."""
+    if S.layout == 'disc':
+        x, y = METHODS[S.method].d2s(p, q)
+        return Parts(sx=x, sy=y, x=x, y=y, a=x, b=y)
+    lam, theta = to_centre(S, p, q)
+    tol = mpf(10) ** -40 if clamp else 0
+    north = mp.cos(theta) >= -tol if S.rot else (q if S.center == 'north' else -q) >= -tol
+    P = Parts(lam=lam, theta=theta, north=north)
+    if strict and S.layout == 'hemisphere' and not north:
+        return P
+    if S.layout in ('hemisphere', 'sphere'):
+        r = radius(S.proj, theta, S.layout == 'hemisphere', S.beta)
+        u, v = disc_point(r, lam)
+        P.r, P.u, P.v, P.a, P.b = r, u, v, u, v
+        if S.method:
+            if clamp and u * u + v * v > 1:
+                u, v = u / mp.hypot(u, v), v / mp.hypot(u, v)
+            P.sx, P.sy = METHODS[S.method].d2s(u, v)
+            P.a, P.b = P.x, P.y = P.sx, P.sy
+        return P
+    if S.layout != 'quincuncial':
+        raise ValueError(S.text)
+    if not north:
+        theta = mp.pi - theta  # the southern hemisphere is projected with -lat
+    if clamp:
+        theta = min(theta, half_pi())
+    r = radius(S.proj, theta, True, S.beta)
+    if clamp:
+        r = min(mpf(1), r)
+    u, v = disc_point(r, lam + QUINCUNCIAL_TURN())
+    sx, sy = METHODS[S.method].d2s(u, v)
+    x, y = to_quincuncial(sx, sy)
+    P.r, P.u, P.v, P.sx, P.sy, P.x, P.y = r, u, v, sx, sy, x, y
+    P.a, P.b = (x, y) if north else fold(quadrant(x, y), x, y)
+    return P
+
+
+def forward_map(S, p, q):
+    """The forward map at the mp point (p, q): (a, b). No domain checks: the formulas extend
+    smoothly a rounding beyond the closed domain (what mpmath.diff needs)."""
+    P = forward_parts(S, p, q)
+    return P.a, P.b
+
+
+# ---------------------------------------------------------------------------------------------
+# the exact maps of f64 inputs, with the facts of each point
+# ---------------------------------------------------------------------------------------------
+
+def finite(*xs):
+    return all(math.isfinite(x) for x in xs)
+
+
+def in_disc_exact(u, v):
+    return Fraction(u) ** 2 + Fraction(v) ** 2 <= 1
+
+
+def in_disc_f64(u, v):
+    return u * u + v * v <= 1.0
+
+
+def f32(x):
+    return struct.unpack('f', struct.pack('f', x))[0]
+
+
+def in_disc_f32(u, v):
+    return f32(f32(f32(u * u)) + f32(v * v)) <= 1.0
+
+
+def in_square(x, y):
+    return abs(x) <= 1 and abs(y) <= 1
+
+
+class Out:
+    """A truth value with the intermediate data the generators' routing needs."""
+    def __init__(self, a, b, pole=False, square=None, alts=(), seam_dist=None):
+        self.a, self.b = a, b
+        self.pole = pole          # exact pole (inverse, sphere output)
+        self.square = square      # (x, y) of the disc/square stage (forward), for conditioning
+        self.alts = list(alts)    # alternative images (quincuncial seams)
+        self.seam_dist = seam_dist
+        self.rot_amp = 1          # (forward, rotated whole sphere) r / sin(c)
+        self.antipode_dist = None  # (forward, rotated whole sphere) pi - c
+        self.rim_gap = None       # (inverse, whole sphere) 1 - r of the disc point
+
+
+def forward(S, a, b):
+    """Exact forward map of the f64 input (a, b); None when out of the domain."""
+    if not finite(a, b):
+        return None
+    if S.layout == 'disc':
+        if not in_disc_exact(a, b):
+            return None
+        x, y = METHODS[S.method].d2s(mpf(a), mpf(b))
+        return Out(x, y, square=(x, y))
+    if abs(mpf(b)) > half_pi():
+        return None
+    P = forward_parts(S, mpf(a), mpf(b), strict=True)
+    if S.layout == 'hemisphere':
+        if not P.north:
+            return None
+        return Out(P.a, P.b, square=(P.sx, P.sy) if S.method else None)
+    if S.layout == 'sphere':
+        o = Out(P.a, P.b, square=(P.sx, P.sy) if S.method else None)
+        if S.rot:
+            # Next to the antipode of the centre the direction of the image (a rim point) comes
+            # from the rotated vector's tiny horizontal part: an f64 rotation gets it to
+            # ~eps / sin(c) only, which moves the disc point by ~eps r / sin(c).
+            o.rot_amp = P.r / mp.sin(P.theta) if mp.sin(P.theta) > 0 else mp.inf
+            o.antipode_dist = mp.pi - P.theta
+        return o
+    # quincuncial: values within 1e-50 of a fold line are on it (its ties decide)
+    x, y = P.x, P.y
+    tiny = mpf(10) ** -50
+    if abs(x) < tiny:
+        x = mpf(0)
+    if abs(y) < tiny:
+        y = mpf(0)
+    square = (P.sx, P.sy)
+    if P.north:
+        return Out(x, y, square=square)
+    q = quadrant(x, y)
+    fx, fy = fold(q, x, y)
+    # a point on (or within 1e-12 of) a seam has the images of every quadrant it touches
+    alts = []
+    near = mpf('1e-12')
+    cands = set()
+    xs = [s for s, ok in (('+', x >= -near), ('-', x < near)) if ok]
+    ys = [s for s, ok in (('+', y >= -near), ('-', y < near)) if ok]
+    for sxg in xs:
+        for syg in ys:
+            qq = {('+', '+'): 1, ('-', '+'): 2, ('-', '-'): 3, ('+', '-'): 4}[(sxg, syg)]
+            if qq != q:
+                cands.add(qq)
+    for qq in sorted(cands):
+        ax, ay = fold(qq, x, y)
+        alts.append((max(mpf(-1), min(mpf(1), ax)), max(mpf(-1), min(mpf(1), ay))))
+    return Out(fx, fy, square=square, alts=alts, seam_dist=min(abs(x), abs(y)))
+
+
+def inverse(S, a, b, check=True):
+    """Exact inverse map of the input (a, b) (floats, or mpf with check=False); None when out."""
+    if check:
+        if not finite(a, b):
+            return None
+        if S.plane == 'disc':
+            if not in_disc_exact(a, b):
+                return None
+        elif not in_square(a, b):
+            return None
+    if S.layout == 'disc':
+        u, v = METHODS[S.method].s2d(mpf(a), mpf(b))
+        return Out(u, v)
+    x, y = mpf(a), mpf(b)
+    hemi = S.layout != 'sphere'
+    south = False
+    if S.layout == 'quincuncial':
+        north = (abs(Fraction(a)) + abs(Fraction(b)) <= 1) if check else (abs(x) + abs(y) <= 1)
+        if not north:
+            x, y = fold(quadrant(x, y), x, y)  # the fold maps are involutions
+            south = True
+        u, v = METHODS[S.method].s2d(*from_quincuncial(x, y))
+        on_rim = False
+    elif S.method:
+        u, v = METHODS[S.method].s2d(x, y)
+        on_rim = check and max(abs(a), abs(b)) == 1  # the square's edge is the unit circle
+    else:
+        u, v = x, y
+        on_rim = check and Fraction(a) ** 2 + Fraction(b) ** 2 == 1
+    r = mp.hypot(u, v)
+    if on_rim:
+        u, v, r = u / r, v / r, mpf(1)
+    theta = colatitude(S.proj, r, hemi, S.beta)
+    pole = (r == 0) or (not hemi and r == 1)
+    lam = disc_longitude(u, v) if r != 0 else mpf(0)
+    if S.layout == 'quincuncial':
+        lam -= QUINCUNCIAL_TURN()
+    if south:
+        theta = mp.pi - theta
+    lon, lat = from_centre(S, lam, theta)
+    if S.rot:
+        pole = False
+    if pole:
+        lon = mpf(0)
+        lat = half_pi() if lat > 0 else -half_pi()
+    o = Out(lon, lat, pole=pole)
+    o.antipode = not hemi and r == 1  # the whole rim is one point: no unique round trip
+    if not hemi:
+        o.rim_gap = 1 - r
+    return o
+
+
+def disc_point_to_sphere(S, u, v, south=False):
+    """The sphere point whose hemisphere/whole-sphere disc point (before disc -> square) is (u, v)
+    (for the quincuncial layout: of the northern or southern hemisphere), as floats."""
+    u, v = mpf(u), mpf(v)
+    hemi = S.layout != 'sphere'
+    r = mp.hypot(u, v)
+    theta = colatitude(S.proj, r, hemi, S.beta)
+    lam = disc_longitude(u, v)
+    if S.layout == 'quincuncial':
+        lam -= QUINCUNCIAL_TURN()
+    if south:
+        theta = mp.pi - theta
+    lon, lat = from_centre(S, lam, theta)
+    return float(lon), float(lat)
+
+
+# ---------------------------------------------------------------------------------------------
+# self-checks of the oracle (independent formulas where there are any)
+# ---------------------------------------------------------------------------------------------
+
+def self_check():
+    """Assertions at the working precision (>= 50 digits)."""
+    rng = random.Random(7)
+    K, s2 = ellip_k(), sqrt2()
+    # conformal: the paper's real-function formula for the complex cn agrees with mpmath's
+    for _ in range(5):
+        x, y = mpf(rng.uniform(0, 2)) * K, mpf(rng.uniform(-1, 1)) * K
+        cx, sx, dx = (mp.ellipfun(f, x, m=M_HALF) for f in ('cn', 'sn', 'dn'))
+        cy, sy, dy = (mp.ellipfun(f, y, m=M_HALF) for f in ('cn', 'sn', 'dn'))
+        den = 1 - dx ** 2 * sy ** 2
+        ref = mpc(cx * cy / den, -sx * dx * sy * dy / den)
+        assert abs(cn(mpc(x, y)) - ref) < mpf(10) ** -45
+    # conformal: corners, centre, edge midpoints, and conformality (Cauchy-Riemann)
+    s = 1 / s2
+    for (x, y), (u, v) in (((1, 1), (s, s)), ((-1, 1), (-s, s)), ((1, -1), (s, -s)),
+                           ((1, 0), (1, 0)), ((0, -1), (0, -1))):
+        uu, vv = conformal_s2d(mpf(x), mpf(y))
+        assert abs(uu - u) + abs(vv - v) < mpf(10) ** -45, (x, y, uu, vv)
+    (a, b), (c, d) = jac_s2d('conformal', mpf('0.3'), mpf('-0.55'))
+    assert abs(a - d) + abs(b + c) < mpf(10) ** -20
+    # every disc <-> square pair: corners, axes and round trips
+    for name, row in METHODS.items():
+        d2s, s2d = row.d2s, row.s2d
+        for _ in range(20):
+            x, y = mpf(rng.uniform(-1, 1)), mpf(rng.uniform(-1, 1))
+            u, v = s2d(x, y)
+            assert u * u + v * v <= 1 + mpf(10) ** -45
+            xx, yy = d2s(u, v)
+            assert abs(xx - x) + abs(yy - y) < mpf(10) ** -40, (name, x, y, xx, yy)
+        u, v = s2d(mpf(1), mpf(-1))
+        assert abs(u - s) + abs(v + s) < mpf(10) ** -45, name
+        u, v = s2d(mpf('0.5'), mpf(0))
+        assert abs(v) < mpf(10) ** -45, name
+    # stretch keeps rays in every quadrant (the corrected sign)
+    for u, v in ((-0.3, 0.4), (0.3, -0.4), (-0.3, -0.4)):
+        x, y = stretch_d2s(mpf(u), mpf(v))
+        assert x * u > 0 and y * v > 0 and abs(x * v - y * u) < mpf(10) ** -45
+    # Shirley is equal-area: |det J| = pi/4 (square -> disc)
+    (a, b), (c, d) = jac_s2d('shirley', mpf('0.3'), mpf('-0.55'))
+    assert abs(abs(a * d - b * c) - mp.pi / 4) < mpf(10) ** -20
+    # every projection: theta(r(theta)) = theta, both scalings
+    for name, row in PROJECTIONS.items():
+        for hemi in (True, False) if row.whole_sphere else (True,):
+            for t in ('0.1', '0.9', '1.5'):
+                th = mpf(t)
+                back = colatitude(name, radius(name, th, hemi, mpf('0.4')), hemi, mpf('0.4'))
+                assert abs(back - th) < mpf(10) ** -40, (name, hemi, t)
+            if hemi:  # the equator onto the unit circle
+                assert abs(radius(name, half_pi(), True, mpf('0.4')) - 1) < mpf(10) ** -40, name
+    # the oblique aspect against Snyder's formulas (PROJ laea, aeqd, stere; R = 1)
+    for lat0, lon0 in ((45, 10), (-30, 120), (0, -60)):
+        for _ in range(10):
+            lon, lat = rng.uniform(-math.pi, math.pi), math.asin(rng.uniform(-1, 1))
+            p0, l0 = mp.radians(lat0), mp.radians(lon0)
+            cosc = mp.sin(p0) * mp.sin(lat) + mp.cos(p0) * mp.cos(lat) * mp.cos(lon - l0)
+            ex = mp.cos(lat) * mp.sin(lon - l0)
+            ny = mp.cos(p0) * mp.sin(lat) - mp.sin(p0) * mp.cos(lat) * mp.cos(lon - l0)
+            cc = mp.acos(cosc)
+            kp = {'lambert': mp.sqrt(2 / (1 + cosc)), 'equidistant': cc / mp.sin(cc),
+                  'stereographic': 2 / (1 + cosc)}
+            for proj in ('sphere/lambert', 'sphere/equidistant', 'hemisphere/stereographic'):
+                S = Spec('%s,lat0=%d,lon0=%d' % (proj, lat0, lon0))
+                o = forward(S, lon, lat)
+                if o is None:
+                    assert cosc < 0
+                    continue
+                scale = {'lambert': 2, 'equidistant': mp.pi, 'stereographic': 2}[S.proj]
+                k = kp[S.proj]
+                assert abs(o.a * scale - k * ex) + abs(o.b * scale - k * ny) < mpf(10) ** -40, \
+                    (S.text, lon, lat)
+                back = inverse(S, o.a, o.b, check=False)
+                assert abs(mp.cos(back.b) * mp.cos(back.a) - mp.cos(lat) * mp.cos(lon)) + \
+                    abs(mp.cos(back.b) * mp.sin(back.a) - mp.cos(lat) * mp.sin(lon)) + \
+                    abs(mp.sin(back.b) - mp.sin(lat)) < mpf(10) ** -40
+    # the fold maps are involutions that move the diamond onto the rest of the square
+    for q, (x, y) in ((1, (0.2, 0.3)), (2, (-0.2, 0.3)), (3, (-0.2, -0.3)), (4, (0.2, -0.3))):
+        fx, fy = fold(q, mpf(x), mpf(y))
+        assert quadrant(fx, fy) == q and abs(fx) + abs(fy) >= 1 and max(abs(fx), abs(fy)) <= 1
+        assert fold(q, fx, fy) == (mpf(x), mpf(y))
