@@ -28,9 +28,14 @@ LABEL says where the point lies: rand, axis, diag, rim, edge, near (within 1e-3 
 corner), corner, ...
 """
 
+import os
 import random
 import sys
 
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+import oracle  # noqa: E402  (the reference oracle: the paper's conformal formulas)
 from mpmath import mp, mpf, mpc, ellipfun, ellipk, ellipf, elliprf, sqrt, exp, pi, acos, nstr
 
 M = mpf(1) / 2
@@ -192,34 +197,21 @@ def cn_inverse(w):
 
 
 def paper_s2d(x, y):
-    """Lambers 2016, section 2.5, square -> disc, and the complex derivative d(u+iv)/d(x+iy)."""
+    """Lambers 2016, section 2.5, square -> disc (the reference oracle's conformal_s2d, the
+    paper's formula), and the complex derivative d(u+iv)/d(x+iy)."""
     x, y = mpf(x), mpf(y)
-    xp = x / 2 - y / 2
-    yp = x / 2 + y / 2
-    z = C.K * (1 - xp) - 1j * C.K * yp
-    w = cn_c(z)
-    u = (w.real + w.imag) / C.SQRT2
-    v = (w.imag - w.real) / C.SQRT2
-    # u + iv = e^{-i pi/4} cn(z), z = K - K (1+i) zeta / 2: derivative K sn(z) dn(z) / sqrt 2
+    u, v = oracle.conformal_s2d(x, y)
+    # u + iv = e^{-i pi/4} cn(z), z = K(1 - x') - i K y' = K - K (1+i) zeta / 2: derivative
+    # K sn(z) dn(z) / sqrt 2
+    z = C.K * (1 - (x / 2 - y / 2)) - 1j * C.K * (x / 2 + y / 2)
     d = C.K * ellipfun("sn", z, m=M) * ellipfun("dn", z, m=M) / C.SQRT2
     return u, v, d
 
 
 def paper_d2s_acos(u, v):
-    """Lambers 2016, section 2.5, disc -> square by the acos formulation (in mpmath)."""
-    u, v = mpf(u), mpf(v)
-    up = (u - v) / C.SQRT2
-    vp = (u + v) / C.SQRT2
-    A = up ** 2 + vp ** 2
-    B = up ** 2 - vp ** 2
-    T = sqrt((1 + A ** 2) ** 2 - 4 * B ** 2)
-    U = 1 + 2 * B - A ** 2
-    alpha = acos((2 * A - T) / U)
-    beta = acos(U / (2 * A + T))
-    sgn = lambda t: (t > 0) - (t < 0)
-    xp = sgn(up) * (1 - ellipf(alpha, M) / (2 * C.K))
-    yp = sgn(vp) * (ellipf(beta, M) / (2 * C.K))
-    return xp + yp, yp - xp
+    """Lambers 2016, section 2.5, disc -> square by the acos formulation (the reference oracle's
+    conformal_seed, in mpmath)."""
+    return oracle.conformal_seed(mpf(u), mpf(v))
 
 
 def d2s(u, v):
@@ -440,6 +432,10 @@ def main():
             # the paper's own formula agrees (it is only ill-conditioned, not wrong)
             px, py = paper_d2s_acos(u, v)
             assert abs(px - x) + abs(py - y) < mpf(10) ** -20, (u, v, px, py, x, y)
+        if mpf(u) ** 2 + mpf(v) ** 2 <= 1 and corner_distance_disc(u, v) > mpf("1e-9"):
+            # and the oracle's Newton inverse (another route to the same root)
+            ox, oy = oracle.conformal_d2s(mpf(u), mpf(v))
+            assert abs(ox - x) + abs(oy - y) < mpf(10) ** -40, (u, v, ox, oy, x, y)
         out("d2s", label, [u, v], [x, y, dre, dim])
 
 
