@@ -1,7 +1,8 @@
 """Our mappings against independent golden values (mpmath, 60 digits) in tests/golden/.
 
-The data and its format are described in tests/golden/gen_golden.py, which regenerates them
-(`python3 tests/golden/gen_golden.py`). One test per block, so that a failure names the spec, the
+The data and its format are described in tests/golden/gen_golden.py, which regenerates them from
+the reference oracle tests/golden/oracle.py (`make golden`); crates/sds/tests/golden.rs reads the
+same files from `cargo test`. One test per block, so that a failure names the spec, the
 direction, the dtype and the kind of points; the message lists the worst points with input,
 expected, got and error.
 

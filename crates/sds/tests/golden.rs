@@ -541,3 +541,22 @@ fn golden_tissot() {
     }
     assert!(problems.is_empty(), "{} values:\n{}", problems.len(), problems[..problems.len().min(20)].join("\n"));
 }
+
+/// The truth must not come from the code under test: no generator or the oracle imports sds.
+#[test]
+fn golden_generators_do_not_call_sds() {
+    let mut seen = 0;
+    for e in std::fs::read_dir(golden_dir()).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().and_then(|x| x.to_str()) != Some("py") {
+            continue;
+        }
+        seen += 1;
+        for (i, line) in std::fs::read_to_string(&path).unwrap().lines().enumerate() {
+            let t = line.trim_start();
+            let bad = t.starts_with("import sds") || t.starts_with("from sds") || t.contains("import _core");
+            assert!(!bad, "{}:{}: {line}", path.display(), i + 1);
+        }
+    }
+    assert!(seen >= 4, "oracle.py and the generators are in tests/golden ({seen} .py files)");
+}
