@@ -99,8 +99,8 @@ if HERE not in sys.path:
 import oracle  # noqa: E402
 from oracle import (  # noqa: E402,F401  (re-exported: other tests import them from here)
     stretch_d2s, stretch_s2d, shirley_d2s, shirley_s2d, squircle_d2s, squircle_s2d,
-    elliptical_d2s, elliptical_s2d, cn, conformal_s2d, conformal_d2s, conformal_seed,
-    _conformal_seed, METHODS, METHOD_NAMES, SINGULAR_METHODS, PIECEWISE_METHODS, PROJECTIONS,
+    elliptical_d2s, elliptical_s2d, cn, conformal_s2d, conformal_seed,
+    _conformal_seed, METHOD_NAMES, SINGULAR_METHODS, PIECEWISE_METHODS, PROJECTIONS,
     jac_s2d, cond_d2s, hemi_scale, radius, colatitude, Spec, val_str, dot, rotate_fwd, rotate_inv,
     wrap_lon, finite, in_disc_exact, in_disc_f64, f32, in_disc_f32, in_square, Out, forward,
     quadrant, fold, inverse, disc_point_to_sphere, forward_parts)
@@ -118,6 +118,16 @@ TOL = 1e-12
 NEAR_CORNER_ULPS = 16
 F32_TOL = 1e-6
 SIG = 21  # significant digits printed for outputs
+
+# The shapes this module had before the oracle (kept for the tests that import them):
+# METHODS[name] = (d2s, s2d), and conformal_d2s clamped into the closed square.
+METHODS = {name: (row.d2s, row.s2d) for name, row in oracle.METHODS.items()}
+
+
+def conformal_d2s(u, v):
+    """oracle.conformal_d2s, clamped into the closed square (it may leave it by ~1e-50)."""
+    x, y = oracle.conformal_d2s(u, v)
+    return max(mpf(-1), min(mpf(1), x)), max(mpf(-1), min(mpf(1), y))
 
 
 
