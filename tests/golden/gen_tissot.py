@@ -146,7 +146,7 @@ def disc_points(S, rng):
         if u * u + v * v < 0.98:
             pts.append((u, v, (0, 0)))
     blocks['interior'] = pts
-    if S.method in ('stretch', 'shirley'):
+    if S.method in oracle.PIECEWISE_METHODS:
         near = []
         for k, d in enumerate((1e-12, 1e-9, 1e-6, -1e-6, -1e-9, -1e-12)):
             ang = math.pi / 4 * (2 * (k % 4) + 1) + d
@@ -158,7 +158,7 @@ def disc_points(S, rng):
             # tie: |u| >= |v| is the u piece; step u away from 0 and v towards 0
             on.append((su * t, sv * t, (su, -sv)))
         blocks['on-diagonal'] = on
-    if S.method in ('squircle', 'elliptical', 'conformal'):
+    if S.method in oracle.SINGULAR_METHODS:
         c = math.sqrt(0.5)
         pts = []
         for d in (1e-3, 1e-4, 1e-5, 1e-6):
@@ -215,7 +215,7 @@ def sphere_points(S, rng):
             blocks['rim'] = rim
     else:
         p0, l0 = math.radians(S.lat0_deg), math.radians(S.lon0_deg)
-        if S.method not in ('stretch', 'shirley'):
+        if S.method not in oracle.PIECEWISE_METHODS:
             # (with a piecewise method the centre has no derivative: f64 rounding picks the piece)
             blocks['centre'] = [(l0, p0, (0, 0))]
         poles = []
@@ -225,12 +225,12 @@ def sphere_points(S, rng):
                 if hemi and not to_centre(S, mpf(lon), mpf(lat))[1] < mp.pi / 2:
                     continue
                 poles.append((lon, lat, (0, 0)))
-        if not (S.layout == 'quincuncial' and S.method in ('stretch', 'shirley')):
+        if not (S.layout == 'quincuncial' and S.method in oracle.PIECEWISE_METHODS):
             # (there the poles lie on the lines lam' = 0, pi: a diagonal of the piecewise method)
             blocks['pole'] = poles
     # near a diagonal of stretch/shirley (disc angle phi = lon - pi/2 (+ pi/4 quincuncial)), and
     # near the quincuncial fold lines (southern meridians lon = 0, +-pi/2, pi)
-    if not S.oblique and (S.method in ('stretch', 'shirley') or S.layout == 'quincuncial'):
+    if not S.oblique and (S.method in oracle.PIECEWISE_METHODS or S.layout == 'quincuncial'):
         near = []
         base = (0.0, HALF_PI, math.pi, -HALF_PI) if S.layout == 'quincuncial' else (
             math.pi / 4, 3 * math.pi / 4, -math.pi / 4, -3 * math.pi / 4)
@@ -247,7 +247,7 @@ def sphere_points(S, rng):
 # ---------------------------------------------------------------------------------------------
 
 GROUPS = {
-    'disc': ['disc/stretch', 'disc/shirley', 'disc/squircle', 'disc/elliptical', 'disc/conformal'],
+    'disc': ['disc/' + m for m in oracle.METHOD_NAMES],
     'hemisphere': [
         'hemisphere/lambert', 'hemisphere/stereographic', 'hemisphere/harmonic-mean',
         'hemisphere/mixture', 'hemisphere/equidistant',
