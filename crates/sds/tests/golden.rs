@@ -3,8 +3,9 @@
 //! tests/test_golden.py and tests/test_analysis.py read them from Python.
 //!
 //! **Mappings** (tests/golden/mappings_*.txt; the format is in gen_golden.py's docstring): the
-//! scalar API `sds::parse(spec)?.forward/inverse::<f64>` for the f64 blocks, and `sds::batch`
-//! (`Mapping::forward_f32` / `inverse_f32`) for the f32 blocks. Errors: plane points by
+//! scalar API `sds::parse(spec)?.forward/inverse::<f64>` and the slice kernels of `sds::batch`
+//! (`Mapping::forward_f64` / `inverse_f64`, the path of numpy and the CLI) for the f64 blocks, and
+//! `sds::batch` (`Mapping::forward_f32` / `inverse_f32`) for the f32 blocks. Errors: plane points by
 //! max(|dx|, |dy|), sphere points by their great-circle distance on the unit sphere, both counted
 //! in ulps of 1 (`f64::EPSILON` = 2^-52: the disc, the square and the sphere have size 1).
 //! Tolerances:
@@ -13,8 +14,9 @@
 //! - every other f64 block: the ulps budget of its layout, method and direction in [`budget`],
 //!   the documented figure where the code claims one (disc/conformal: 4.4e-16 = 2 ulps, its
 //!   module doc), else the worst measured figure with a margin (no doc comment of
-//!   disc_square/*.rs or sphere_disc/*.rs claims ulps); the generator's flat 1e-12 stays the
-//!   upper bound;
+//!   disc_square/*.rs or sphere_disc/*.rs claims ulps), times the conditioning of the
+//!   whole-sphere Lambert inverse next to its rim ([`inverse_amplification`]), plus
+//!   [`BATCH_EXTRA_ULPS`] for the slice kernels; the generator's flat 1e-12 stays the upper bound;
 //! - f32 blocks: relative 1e-6 (about 8 float32 ulps), as tests/test_golden.py.
 //!
 //! Plus what tests/test_golden.py checks beyond the values: NaN outside the domain, the rim for
@@ -41,6 +43,12 @@ const EPS: f64 = f64::EPSILON;
 const F64_TOL: f64 = 1e-12;
 const F32_REL_TOL: f64 = 1e-6;
 const SHOW: usize = 8;
+/// What the slice kernels of sds::batch may add to a budget (ulps of 1): they run fastmath's
+/// elementary functions, "within 1 to 3 ulp of the libm" (batch.rs), where the scalar API runs
+/// the libm, and regroup divisions ("the methods within a few ulp"). Measured: the batch result's
+/// worst error exceeds the scalar API's worst of the same family by at most 1.3 ulps
+/// (quincuncial/lambert/shirley,lat0=-60,lon0=-45 inverse; hemisphere/lambert inverse: 1.2).
+const BATCH_EXTRA_ULPS: f64 = 2.0;
 
 fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden")
@@ -176,6 +184,16 @@ fn mapping(spec: &str) -> Mapping {
 
 fn call(m: &Mapping, forward: bool, a: f64, b: f64) -> (f64, f64) {
     if forward { m.forward(a, b) } else { m.inverse(a, b) }
+}
+
+fn call_f64_batch(m: &Mapping, forward: bool, a: f64, b: f64) -> (f64, f64) {
+    let (mut oa, mut ob) = ([0f64], [0f64]);
+    if forward {
+        m.forward_f64(&[a], &[b], &mut oa, &mut ob, false).unwrap();
+    } else {
+        m.inverse_f64(&[a], &[b], &mut oa, &mut ob, false).unwrap();
+    }
+    (oa[0], ob[0])
 }
 
 fn call_f32(m: &Mapping, forward: bool, a: &[f32], b: &[f32]) -> (Vec<f32>, Vec<f32>) {
@@ -325,10 +343,19 @@ fn golden_mappings() {
     let mut problems: Vec<String> = Vec::new();
     let mut stats = Stats { worst: BTreeMap::new() };
     let mut checked = 0usize;
-    for block in &blocks {
+    // f64 blocks twice: the scalar API and the slice kernels of sds::batch (which run other
+    // elementary functions, fastmath, and regroup divisions); f32 blocks through sds::batch
+    let runs = blocks.iter().flat_map(|b| {
+        if b.f32 { vec![(b, true)] } else { vec![(b, false), (b, true)] }
+    });
+    for (block, batch) in runs {
         let m = mapping(&block.spec);
         let kind = output_kind(block);
         let n = block.lines.len();
+        let via = if block.f32 { "" } else if batch { " [batch]" } else { " [scalar]" };
+        let call = |m: &Mapping, forward: bool, a: f64, b: f64| -> (f64, f64) {
+            if batch { call_f64_batch(m, forward, a, b) } else { call(m, forward, a, b) }
+        };
         let got: Vec<(f64, f64)> = if block.f32 {
             let a: Vec<f32> = block.lines.iter().map(|l| l.a as f32).collect();
             let b: Vec<f32> = block.lines.iter().map(|l| l.b as f32).collect();
@@ -338,6 +365,16 @@ fn golden_mappings() {
             }
             let (ga, gb) = call_f32(&m, block.forward, &a, &b);
             ga.iter().zip(&gb).map(|(x, y)| (*x as f64, *y as f64)).collect()
+        } else if batch {
+            let a: Vec<f64> = block.lines.iter().map(|l| l.a).collect();
+            let b: Vec<f64> = block.lines.iter().map(|l| l.b).collect();
+            let (mut oa, mut ob) = (vec![0f64; n], vec![0f64; n]);
+            if block.forward {
+                m.forward_f64(&a, &b, &mut oa, &mut ob, false).unwrap();
+            } else {
+                m.inverse_f64(&a, &b, &mut oa, &mut ob, false).unwrap();
+            }
+            oa.into_iter().zip(ob).collect()
         } else {
             block.lines.iter().map(|l| call(&m, block.forward, l.a, l.b)).collect()
         };
@@ -389,10 +426,11 @@ fn golden_mappings() {
                 (l.tol, "per-line")
             } else {
                 let Tol::Abs(flat) = block.tol else { unreachable!() };
-                (flat.min(budget(&block.spec, block.forward) * amp * EPS), "ulps budget")
+                let extra = if batch { BATCH_EXTRA_ULPS } else { 0.0 };
+                (flat.min((budget(&block.spec, block.forward) + extra) * amp * EPS), "ulps budget")
             };
             if !block.f32 {
-                let key = format!("{} {}{}", family(&block.spec), if block.forward { "forward" } else { "inverse" },
+                let key = format!("{} {}{}{via}", family(&block.spec), if block.forward { "forward" } else { "inverse" },
                                   if block.tol == Tol::PerLine { " (per-line blocks)" } else { "" });
                 let measure = if block.tol == Tol::PerLine { err / l.tol } else { err / (EPS * amp) };
                 stats.note(key, measure, format!("{} {} ({:?}, {:?})", block.spec, block.kind, l.a, l.b));
@@ -420,7 +458,7 @@ fn golden_mappings() {
             }
         }
         if !bad.is_empty() {
-            let mut s = format!("{}: {} of {} points wrong (block at {})", block.id(), bad.len(), n, block.source);
+            let mut s = format!("{}{via}: {} of {} points wrong (block at {})", block.id(), bad.len(), n, block.source);
             for b in bad.iter().take(SHOW) {
                 s.push('\n');
                 s.push_str(b);
