@@ -92,7 +92,10 @@ pub fn disc_to_square_near_corner<T: Real>(u: T, v: T, g: T, e: T) -> (T, T) {
     let m1 = (g.scale(2.0) + e.sq()) / ((T::cst(SQRT_2) + au) + av);
     let coordinate = |a: T, b: T| a.scale(2.0 * SQRT_2) / denominator_from(a, b, m1);
     let (x, y) = (coordinate(u, v), coordinate(v, u));
-    onto_border(u, v, x, y, g.value(), e.value() == 0.0)
+    // g is exact to its relative precision: only g = 0 is the rim (a tiny g is a point inside
+    // the corner by about sqrt(g), not a rounding of the rim point)
+    let rim = if g.value() > 0.0 { f64::INFINITY } else { 0.0 };
+    onto_border(u, v, x, y, rim, e.value() == 0.0)
 }
 
 /// A point on the rim to rounding (|rim| = |1 - u^2 - v^2| within 4 ulp) next to a corner

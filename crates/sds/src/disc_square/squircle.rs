@@ -65,7 +65,10 @@ pub fn disc_to_square_near_corner<T: Real>(u: T, v: T, g: T, e: T) -> (T, T) {
     let h = u.hypot(v);
     let c = -(e * (u.abs() + v.abs())) / h;
     let w = if g.value() > 0.0 { g } else { g + T::cst(-g.value()) };
-    near_corner(u, v, w, c, g.value(), e.value() == 0.0)
+    // g is exact to its relative precision: only g = 0 is the rim (a g of 1e-20 is a point 5e-11
+    // inside the corner, not a rounding of the rim point)
+    let rim = if g.value() > 0.0 { f64::INFINITY } else { 0.0 };
+    near_corner(u, v, w, c, rim, e.value() == 0.0)
 }
 
 /// The factor sqrt(2 / (1 + sqrt(1 - q))) from `w = 1 - h^2 >= 0` and `c = cos(2 phi) h`, and a

@@ -48,10 +48,11 @@ pub fn near_corner(u: f64, v: f64) -> bool {
     1.0 - 2.0 * (u.abs() * v.abs()) < NEAR
 }
 
-/// Does the method have singular corners (squircle, elliptical, conformal)?
+/// Does the method have singular corners (its catalogue row's `singular_corners`: squircle,
+/// elliptical, conformal)?
 #[inline(always)]
 pub fn has_singular_corners(m: Method) -> bool {
-    matches!(m, Method::Squircle | Method::Elliptical | Method::Conformal)
+    m.row().singular_corners
 }
 
 /// Where the disc's polar angle comes from: the longitude itself (hemisphere and pole-at-border
@@ -76,7 +77,9 @@ pub fn disc_to_square<T: Real>(m: Method, u: T, v: T, lon: T, meridians: Meridia
     let (x, y) = match m {
         Method::Squircle => squircle::disc_to_square_near_corner(u, v, g, e),
         Method::Elliptical => elliptical::disc_to_square_near_corner(u, v, g, e),
-        _ => conformal::disc_to_square_near_corner(u, v, g, e),
+        Method::Conformal => conformal::disc_to_square_near_corner(u, v, g, e),
+        // a singular method without a form from the distance to the corner: its own map
+        _ => return m.disc_to_square(u, v),
     };
     clamp_square(x, y)
 }
@@ -140,15 +143,24 @@ pub fn sphere_gap<T: Real>(p: Projection, lat: T) -> T {
 mod tests {
     use crate::spec::parse;
 
-    const METHODS: [&str; 3] = ["squircle", "elliptical", "conformal"];
-    const HEMI: [&str; 5] = ["lambert", "stereographic", "harmonic-mean", "mixture", "equidistant"];
-    const WHOLE: [&str; 3] = ["lambert", "harmonic-mean", "equidistant"];
+    use crate::disc_square::METHODS as METHOD_ROWS;
+    use crate::sphere_disc::PROJECTIONS;
+
+    /// The catalogue's methods with singular corners.
+    fn methods() -> Vec<&'static str> {
+        METHOD_ROWS.iter().filter(|r| r.singular_corners).map(|r| r.name).collect()
+    }
+
+    /// The catalogue's projections (every one maps a hemisphere), or those of the whole sphere.
+    fn projections(whole: bool) -> Vec<&'static str> {
+        PROJECTIONS.iter().filter(|r| r.whole_sphere || !whole).map(|r| r.name).collect()
+    }
 
     /// (spec, lon, lat in degrees, the exact image): every singular corner of every layout.
     fn corner_points() -> Vec<(String, f64, f64, (f64, f64))> {
         let mut v = Vec::new();
-        for m in METHODS {
-            for p in HEMI {
+        for m in methods() {
+            for p in projections(false) {
                 for (lon, img) in [(45.0, (1.0, -1.0)), (135.0, (1.0, 1.0)), (-45.0, (-1.0, -1.0)), (-135.0, (-1.0, 1.0))] {
                     v.push((format!("hemisphere/{p}/{m}"), lon, 0.0, img));
                     v.push((format!("hemisphere/{p}/{m},center=south"), lon, 0.0, img));
@@ -162,7 +174,7 @@ mod tests {
                     v.push((format!("quincuncial/{p}/{m}"), lon + 360.0, 0.0, img));
                 }
             }
-            for p in WHOLE {
+            for p in projections(true) {
                 // the opposite pole is the border; on the corner meridians its corners
                 for (lon, img) in [(45.0, (1.0, -1.0)), (135.0, (1.0, 1.0)), (-45.0, (-1.0, -1.0)), (-135.0, (-1.0, 1.0))] {
                     v.push((format!("sphere/{p}/{m}"), lon, -90.0, img));
@@ -210,8 +222,8 @@ mod tests {
     /// (The error against mpmath is tests/test_singular_points.py.)
     #[test]
     fn next_to_the_corner_the_image_moves_continuously() {
-        for m in METHODS {
-            for p in HEMI {
+        for m in methods() {
+            for p in projections(false) {
                 let spec = format!("quincuncial/{p}/{m}");
                 let map = parse(&spec).unwrap();
                 for &d in &[1e-300, 1e-200, 1e-100, 1e-32, 1e-20] {

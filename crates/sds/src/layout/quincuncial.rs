@@ -96,8 +96,8 @@ mod tests {
     #[test]
     fn seam_ties_pick_the_documented_image() {
         use crate::spec::parse;
-        for p in ["lambert", "stereographic", "harmonic-mean", "mixture", "equidistant"] {
-            for m in ["stretch", "shirley", "squircle", "elliptical", "conformal"] {
+        for p in crate::sphere_disc::PROJECTIONS.iter().map(|r| r.name) {
+            for m in crate::disc_square::METHODS.iter().map(|r| r.name) {
                 let spec = format!("quincuncial/{p}/{m}");
                 let map = parse(&spec).unwrap();
                 for lat in [-1e-9, -10.0, -45.0, -80.0, -89.999] {
