@@ -34,7 +34,7 @@
 //! family and direction (ulps of 1) and per Tissot quantity.
 
 use std::collections::BTreeMap;
-use std::f64::consts::{FRAC_1_SQRT_2, PI};
+use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI};
 use std::path::PathBuf;
 
 use sds::Mapping;
@@ -176,6 +176,40 @@ fn output_kind(b: &Block) -> Kind {
         return if b.forward { Kind::Square } else { Kind::Disc };
     }
     if b.forward { plane_kind(&b.spec) } else { Kind::Sphere }
+}
+
+/// What the block's direction takes.
+fn input_kind(b: &Block) -> Kind {
+    if b.spec.starts_with("disc/") {
+        return if b.forward { Kind::Disc } else { Kind::Square };
+    }
+    if b.forward { Kind::Sphere } else { plane_kind(&b.spec) }
+}
+
+/// The boundary point an input outside the closed domain stands for under the 4-ulp rule
+/// (sds::domain: the disc's u*u + v*v <= (1 + 4 eps)^2 pulled onto the rim, the square's and the
+/// latitude's 1 + 4 eps and pi/2 + 4 eps clamped; eps of the input's dtype); None inside the
+/// closed domain or farther out.
+fn slack_point(kind: Kind, f32: bool, a: f64, b: f64) -> Option<(f64, f64)> {
+    use sds::domain::*;
+    if !(a.is_finite() && b.is_finite()) {
+        return None;
+    }
+    match kind {
+        Kind::Disc if !in_disc(a, b) => {
+            let top = if f32 { DISC_SLACK_F32 } else { DISC_SLACK };
+            (a * a + b * b <= top).then(|| clamp_disc(a, b))
+        }
+        Kind::Square if !in_square(a, b) => {
+            let top = if f32 { SQUARE_SLACK_F32 } else { SQUARE_SLACK };
+            (a.abs() <= top && b.abs() <= top).then(|| clamp_square(a, b))
+        }
+        Kind::Sphere if b.abs() > FRAC_PI_2 => {
+            let top = if f32 { LAT_SLACK_F32 } else { LAT_SLACK };
+            (b.abs() <= top).then(|| (a, FRAC_PI_2.copysign(b)))
+        }
+        _ => None,
+    }
 }
 
 fn mapping(spec: &str) -> Mapping {
@@ -388,7 +422,33 @@ fn golden_mappings() {
             checked += 1;
             match block.kind.as_str() {
                 "out-of-domain" => {
-                    if !(g.0.is_nan() && g.1.is_nan()) {
+                    // The 4-ulp rule (sds::domain, newer than the generator): an input at most 4
+                    // ulp (of its dtype) outside the closed domain is its boundary point, so it
+                    // gives the boundary point's image, not NaN (the disc points 1 + 2^-52 and
+                    // (0.7071067811865476, +-0.7071067811865476), the square's 1 + 2^-52).
+                    if let Some((sa, sb)) = slack_point(input_kind(block), block.f32, l.a, l.b) {
+                        let h = if block.f32 {
+                            let (ha, hb) = call_f32(&m, block.forward, &[sa as f32], &[sb as f32]);
+                            (ha[0] as f64, hb[0] as f64)
+                        } else {
+                            call(&m, block.forward, sa, sb)
+                        };
+                        let same = |p: f64, q: f64| p == q || (p.is_nan() && q.is_nan());
+                        let close = |p: f64, q: f64| (p - q).abs() <= BATCH_EXTRA_ULPS * EPS;
+                        // f32: the boundary point went through f32 again (relative 1e-6, as
+                        // the f32 values); the slice kernels: within their extra ulps
+                        let near32 = |p: f64, q: f64| (p - q).abs() <= F32_REL_TOL * p.abs().max(1.0);
+                        let ok = if block.f32 {
+                            near32(g.0, h.0) && near32(g.1, h.1)
+                        } else if batch {
+                            close(g.0, h.0) && close(g.1, h.1)
+                        } else {
+                            same(g.0, h.0) && same(g.1, h.1)
+                        };
+                        if !ok {
+                            bad.push(fmt_line(l, g, format!(" (expected the boundary point's image {h:?}: the 4-ulp rule)")));
+                        }
+                    } else if !(g.0.is_nan() && g.1.is_nan()) {
                         bad.push(fmt_line(l, g, " (expected NaN: outside the domain)".into()));
                     }
                     continue;
