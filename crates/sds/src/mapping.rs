@@ -126,7 +126,15 @@ impl Mapping {
                 let gap = || corner::hemisphere_gap(p, lat);
                 let (sx, sy) = corner::disc_to_square(m, u, v, lon, Meridians::Quincuncial, gap);
                 let (x, y) = square_to_diamond(sx, sy);
-                let (x, y) = if north { (x, y) } else { fold_seam(x, y, lon.value()) };
+                // the seam tie only for a polar aspect: a rotated longitude exactly on a seam
+                // meridian is a rounding, not a point of the seam
+                let (x, y) = if north {
+                    (x, y)
+                } else if matches!(self.aspect, Aspect::Oblique(_)) {
+                    fold(x, y)
+                } else {
+                    fold_seam(x, y, lon.value())
+                };
                 clamp_square(x, y)
             }
             Layout::DiscSquare(_) => unreachable!(),

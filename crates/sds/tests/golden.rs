@@ -434,10 +434,10 @@ fn golden_mappings() {
                             call(&m, block.forward, sa, sb)
                         };
                         let same = |p: f64, q: f64| p == q || (p.is_nan() && q.is_nan());
-                        let close = |p: f64, q: f64| (p - q).abs() <= BATCH_EXTRA_ULPS * EPS;
+                        let close = |p: f64, q: f64| same(p, q) || (p - q).abs() <= BATCH_EXTRA_ULPS * EPS;
                         // f32: the boundary point went through f32 again (relative 1e-6, as
                         // the f32 values); the slice kernels: within their extra ulps
-                        let near32 = |p: f64, q: f64| (p - q).abs() <= F32_REL_TOL * p.abs().max(1.0);
+                        let near32 = |p: f64, q: f64| same(p, q) || (p - q).abs() <= F32_REL_TOL * p.abs().max(1.0);
                         let ok = if block.f32 {
                             near32(g.0, h.0) && near32(g.1, h.1)
                         } else if batch {
