@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pytest
 
+from sds.precision import EARTH_RADIUS_M
+
 REPO = Path(__file__).resolve().parents[1]
 SDS = next((str(c) for c in (Path(sys.executable).with_name("sds"), REPO / ".venv" / "bin" / "sds") if c.exists()), None)
 SDS = [SDS] if SDS else [sys.executable, "-m", "sds"]
@@ -107,7 +109,8 @@ def test_precision_json_keys_and_floor():
     j = json.loads(out)
     assert j["max_error_m"] <= 1e-6 and j["meets_1um"] is True
     assert j["worst"]["start"] in ("square", "sphere")
-    assert j["max_error_m"] == pytest.approx(j["max_error"] * 6371000.0)
+    assert j["radius_m"] == EARTH_RADIUS_M
+    assert j["max_error_m"] == pytest.approx(j["max_error"] * EARTH_RADIUS_M)
     rc, out, err = run("precision", "disc/conformal", "--grid", "100")
     assert rc == 0 and "1 um floor: met" in out
 

@@ -1,5 +1,5 @@
 """`sds paper`: every figure and table of the paper into a folder with index.html; the colour maps
-of Figure 6; the section 5.2 round trip."""
+of Figure 6; the section 5.2 round trip (from sds.precision)."""
 
 from __future__ import annotations
 
@@ -50,14 +50,25 @@ def test_colormaps():
     assert np.abs(di[1].astype(int) - da[3].astype(int)).max() <= 3
 
 
-def test_roundtrip_error():
-    e = report.roundtrip_error("disc/shirley", grid=64)
-    assert 0 <= e < 1e-3
-    e = report.roundtrip_error("quincuncial/lambert/shirley", grid=64)
-    assert 0 <= e < 1e-3
+def test_precision_rows():
+    rows = report._precision_rows(["disc/shirley", "quincuncial/lambert/shirley"], 64)
+    assert [r["spec"] for r in rows] == ["disc/shirley", "quincuncial/lambert/shirley"]
+    for r in rows:
+        assert 0 <= r["max_error_m"] < 1e-3
+        assert set(r["starts"]) == {"map", "domain"}
     assert report.format_metres(2.5e-6) == "2.5 \u00b5m"
     assert report.format_metres(0.41) == "410 mm"
     assert report.format_metres(3.0) == "3 m"
+
+
+def test_a_bug_in_the_precision_module_fails_the_report(tmp_path, monkeypatch):
+    """No quiet switch to another measurement: the report's error is the precision module's."""
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("a bug in sds.precision")
+
+    monkeypatch.setattr(report, "precision", broken)
+    with pytest.raises(ZeroDivisionError, match="a bug in sds.precision"):
+        report.build_paper(tmp_path, size=32, precision_grid=8, only=["precision"], progress=lambda line: None)
 
 
 # ---------------------------------------------------------------------------------------------

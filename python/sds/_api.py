@@ -262,3 +262,9 @@ class Mapping:
         return _run(lambda *v: m.inverse_xyz(*v),
                     tuple(_as_float64(v, where, nm) for v, nm in zip((a, b), "ab")),
                     3, out, where, ("a", "b"))
+
+
+def _mapping(spec: "str | Mapping") -> Mapping:
+    """``spec`` itself if it is a :class:`Mapping`, else ``Mapping(spec)``: the one coercion the
+    functions that take a spec or a Mapping use."""
+    return spec if isinstance(spec, Mapping) else Mapping(spec)

@@ -15,16 +15,12 @@ from typing import Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from . import _core
-from ._api import Mapping, _run
+from ._api import Mapping, _mapping, _run
 
 __all__ = ["Tissot", "tissot", "Analysis", "analyze", "map_grid", "TISSOT_FIELDS", "BetaSweep",
            "sweep_beta", "beta_sweep", "DEFAULT_BETAS"]
 
 TISSOT_FIELDS = tuple(_core.TISSOT_NAMES)  # a b D_A D_I h k theta_prime s omega
-
-
-def _mapping(spec: Union[str, Mapping]) -> Mapping:
-    return spec if isinstance(spec, Mapping) else Mapping(spec)
 
 
 class Tissot:

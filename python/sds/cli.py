@@ -146,7 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _version() -> str:
     # The extension's own version (the crate's, which is the package's): importlib.metadata
     # would cost every start some 30 ms.
-    return str(getattr(_core, "__version__", "unknown"))
+    return _core.__version__
 
 
 # ---------------------------------------------------------------------------------------------

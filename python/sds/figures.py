@@ -22,7 +22,8 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from ._api import Mapping
-from .analysis import analyze, tissot
+from .analysis import analyze, beta_sweep, tissot
+from .raster import reproject
 from . import colormaps as cm
 from . import vector as vec
 
@@ -64,7 +65,6 @@ QUINCUNCIAL = [
     ("equidistant", "elliptical"),
 ]
 BETAS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
-EARTH_RADIUS_M = 6371000.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -147,47 +147,14 @@ def _bilinear_equirect(img: np.ndarray, lon_deg: np.ndarray, lat_deg: np.ndarray
     return top * (1 - ty) + bot * ty
 
 
-def _reproject_numpy(img: np.ndarray, spec: str, size: int, ss: int = 2) -> np.ndarray:
-    """A stand-in for :func:`sds.reproject` while it is not there: inverse map of a supersampled
-    pixel grid, bilinear lookups, box average. RGBA uint8 with alpha = domain coverage."""
-    m = Mapping(spec)
-    x, y = vec.pixel_grid(size, ss)
-    lon, lat = m.inverse(x, y, degrees=True)
-    ok = np.isfinite(lon) & np.isfinite(lat)
-    rgb = _bilinear_equirect(img, lon, lat) * ok[..., None]
-    n = size
-    rgb = rgb.reshape(n, ss, n, ss, 3).sum(axis=(1, 3))
-    cov = ok.reshape(n, ss, n, ss).sum(axis=(1, 3)).astype(np.float64)
-    out = np.zeros((n, n, 4), np.uint8)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out[..., :3] = np.clip(np.where(cov[..., None] > 0, rgb / cov[..., None], 0), 0, 255).round().astype(np.uint8)
-    out[..., 3] = np.round(cov / (ss * ss) * 255).astype(np.uint8)
-    return out
-
-
 def reproject_world(spec: str, size: int, img: Optional[np.ndarray] = None, *, tiles: int = 1) -> np.ndarray:
     """An equirectangular image (default: the embedded Blue Marble) in the map of ``spec``, as a
-    size x size RGBA uint8 array (transparent outside the map's domain). Uses
-    :func:`sds.reproject` (antialiased filter) when the package has it."""
+    size x size RGBA uint8 array (transparent outside the map's domain), by :func:`sds.reproject`
+    with the antialiased filter."""
     if img is None:
         img = world_image()
-    try:
-        from . import raster  # noqa: F401
-
-        fn = getattr(raster, "reproject")
-    except Exception:
-        fn = None
-    if fn is not None:
-        kw = dict(to=spec, from_="equirect", size=size, filter="antialiased", add_alpha=True)
-        if tiles != 1:
-            kw["tiles"] = tiles
-        out = np.asarray(fn(img, **kw))
-        if out.ndim == 3 and out.shape[2] == 3:
-            dom, _ = vec.coverage(spec, out.shape[0], None)
-            out = np.dstack([out, np.round(dom * 255).astype(np.uint8)])
-        return out
-    out = _reproject_numpy(img, spec, size)
-    return _tile_numpy(out) if tiles == 2 else out
+    return np.asarray(reproject(img, to=spec, from_="equirect", size=size, filter="antialiased", add_alpha=True,
+                                tiles=tiles))
 
 
 def field_images(spec: str, size: int) -> Tuple[np.ndarray, np.ndarray, "object"]:
@@ -716,28 +683,8 @@ def make_figure6(ctx: Context) -> Figure:
 
 
 def _beta_sweep_numbers(betas: Sequence[float], grid: int) -> List[dict]:
-    """Mean and p95 of D_A and D_I of hemisphere/mixture,beta=B; from sds.precision's sweep if
-    the package has one, else from sds.analyze."""
-    try:
-        from . import precision  # noqa: F401
-
-        sweep = getattr(precision, "beta_sweep", None)
-    except Exception:
-        sweep = None
-    rows = []
-    if sweep is not None:
-        try:
-            res = sweep(betas=list(betas), grid=grid)
-            for r in res:
-                rows.append(dict(r))
-            if rows and all("beta" in r for r in rows):
-                return rows
-        except Exception:
-            rows = []
-    for b in betas:
-        a = analyze(f"hemisphere/mixture,beta={b:g}", grid=grid)
-        rows.append({"beta": b, "D_A": a.summary["D_A"], "D_I": a.summary["D_I"]})
-    return rows
+    """Mean and p95 of D_A and D_I of hemisphere/mixture,beta=B (:func:`sds.analysis.beta_sweep`)."""
+    return beta_sweep(betas=list(betas), grid=grid)
 
 
 def _line_chart_svg(xs, series: List[Tuple[str, List[float], str]], *, width=560, height=300,

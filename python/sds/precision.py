@@ -29,7 +29,7 @@ from typing import Dict, List, Optional, Union
 
 import numpy as np
 
-from ._api import Mapping, list_mappings
+from ._api import Mapping, _mapping, list_mappings
 from .analysis import beta_sweep  # noqa: F401  (the mixture's beta sweep lives in sds.analysis)
 
 __all__ = ["EARTH_RADIUS_M", "FLOOR_M", "StartResult", "Precision", "precision", "precision_all",
@@ -44,10 +44,6 @@ FLOOR_M = 1e-6
 # (0.2 m at d = 3e-8): no algorithm does better with f64 map coordinates. Outside this cap
 # (0.03 rad, 191 km on Earth) every such layout meets the floor; results report both.
 OPPOSITE_POLE_CAP_RAD = 0.03
-
-
-def _mapping(spec: Union[str, Mapping]) -> Mapping:
-    return spec if isinstance(spec, Mapping) else Mapping(spec)
 
 
 def _method(m: Mapping) -> Optional[str]:

@@ -21,13 +21,11 @@ from typing import Callable, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from ._api import Mapping
-from .analysis import analyze, map_grid
+from .analysis import analyze
 from . import figures as F
+from .precision import EARTH_RADIUS_M, precision
 
-__all__ = ["build_paper", "roundtrip_error", "STAT_SPECS", "PRECISION_SPECS"]
-
-EARTH_RADIUS_M = 6371000.0
+__all__ = ["build_paper", "STAT_SPECS", "PRECISION_SPECS"]
 
 # The mappings of the statistics table (every one that appears in a figure or table).
 STAT_SPECS = (
@@ -52,52 +50,9 @@ PRECISION_SPECS = (
 # ---------------------------------------------------------------------------------------------
 
 
-def roundtrip_error(spec: str, grid: int = 1000) -> float:
-    """The paper's section 5.2 measurement, in metres on an Earth-sized disc or sphere (radius
-    6,371,000 m): a uniform ``grid`` x ``grid`` of pixel centres on the map, inverse-mapped to the
-    original domain, then forward and inverse again; the largest distance between the two domain
-    points (Euclidean on the disc, great-circle on the sphere)."""
-    m = Mapping(spec)
-    x, y = map_grid(m, grid)
-    p, q = m.inverse(x, y)
-    x2, y2 = m.forward(p, q)
-    p2, q2 = m.inverse(x2, y2)
-    if m.domain == "disc":
-        d = np.hypot(p2 - p, q2 - q)
-    else:
-        a = np.stack([np.cos(q) * np.cos(p), np.cos(q) * np.sin(p), np.sin(q)])
-        b = np.stack([np.cos(q2) * np.cos(p2), np.cos(q2) * np.sin(p2), np.sin(q2)])
-        d = np.arctan2(np.linalg.norm(np.cross(a, b, axis=0), axis=0), np.sum(a * b, axis=0))
-    ok = np.isfinite(p) & np.isfinite(q)
-    bad = ok & ~np.isfinite(d)
-    if bad.any():
-        return float("inf")
-    if not ok.any():
-        return float("nan")
-    return float(np.max(d[ok]) * EARTH_RADIUS_M)
-
-
 def _precision_rows(specs: Sequence[str], grid: int) -> List[dict]:
-    """Rows of the precision table: from sds.precision when the package has it, else
-    :func:`roundtrip_error` (the square-started round trip only)."""
-    try:
-        from . import precision as P  # noqa: F401
-    except Exception:
-        P = None
-    rows = []
-    for spec in specs:
-        row = None
-        if P is not None and hasattr(P, "precision"):
-            try:
-                res = P.precision(spec, grid=grid)
-                res = res if isinstance(res, dict) else getattr(res, "as_json", lambda: dict(res))()
-                row = {"spec": spec, "max_error_m": float(res["max_error_m"]), "extra": res}
-            except Exception:
-                row = None
-        if row is None:
-            row = {"spec": spec, "max_error_m": roundtrip_error(spec, grid), "extra": None}
-        rows.append(row)
-    return rows
+    """Rows of the precision table: :func:`sds.precision.precision` of each spec, as JSON."""
+    return [precision(spec, grid=grid).as_json() for spec in specs]
 
 
 def format_metres(v: float) -> str:
@@ -230,32 +185,17 @@ def _stats_html(analyses: Dict[str, object], specs: Sequence[str], grid: int) ->
     )
 
 
-def _start_error(extra, kind: str) -> Optional[float]:
-    try:
-        return float(extra["starts"][kind]["max_error_m"])
-    except (KeyError, TypeError, ValueError):
-        return None
-
-
-def _precision_html(rows: List[dict], grid: int, used_module: bool) -> str:
+def _precision_html(rows: List[dict], grid: int) -> str:
     body = []
-    both = any(_start_error(r["extra"], "domain") is not None for r in rows)
     for r in rows:
-        from_map = _start_error(r["extra"], "map")
-        from_map = r["max_error_m"] if from_map is None else from_map
-        cells = f'<td>{format_metres(from_map)}</td>'
-        if both:
-            d = _start_error(r["extra"], "domain")
-            cells += f'<td>{format_metres(d) if d is not None else ""}</td>'
-        capped = (r["extra"] or {}).get("max_error_m_outside_opposite_pole_cap")
+        cells = "".join(f'<td>{format_metres(r["starts"][kind]["max_error_m"])}</td>' for kind in ("map", "domain"))
+        capped = r.get("max_error_m_outside_opposite_pole_cap")
         note = ""
         if capped is not None:
-            note = (f'<br><small>{format_metres(capped)} outside {r["extra"]["opposite_pole_cap_rad"]} rad '
+            note = (f'<br><small>{format_metres(capped)} outside {r["opposite_pole_cap_rad"]} rad '
                     'of the opposite pole (f64 limit inside it, see below)</small>')
         body.append(f'<tr><td class="spec">{html.escape(r["spec"])}</td>{cells}<td>{r["max_error_m"]:.3g}{note}</td></tr>')
-    src = "sds.precision" if used_module else "sds.report.roundtrip_error"
-    head = ("<th>from the map (the paper's grid, plus the map's special points)</th><th>from the domain</th>" if both
-            else "<th>from the map (the paper's grid)</th>")
+    head = "<th>from the map (the paper's grid, plus the map's special points)</th><th>from the domain</th>"
     return (
         '<section id="precision"><h2>Section 5.2: precision</h2><p class="where">Reproduces: section 5.2</p>'
         f'<table class="nums"><tr><th>mapping</th>{head}<th>worst, metres</th></tr>'
@@ -263,22 +203,19 @@ def _precision_html(rows: List[dict], grid: int, used_module: bool) -> str:
         f'<p class="caption">The paper\'s precision measurement: a uniform {grid} x {grid} grid on the map, each '
         f'point inverse-mapped to the original domain (disc or sphere), then mapped forward to the map and back '
         f'again; the largest distance between the two domain points, on an Earth-sized disc or sphere (radius '
-        f'6,371 km). The paper\'s code reaches 0.43 m for the conformal mapping (its acos formulation), 0.78 mm '
+        f'{EARTH_RADIUS_M / 1000:,.0f} km). The paper\'s code reaches 0.43 m for the conformal mapping (its acos formulation), 0.78 mm '
         f'for the squircle and about 0.1 m at the elliptical seams; this implementation rewrites them without the '
         f'cancellation (docs/precision.md). "From the domain" starts from random and special points of the sphere '
         f'or disc instead (forward, then inverse), which the paper did not test. The whole-sphere Lambert layouts '
         f'squeeze a cap of radius d round the opposite pole into a band of width d\u00b2/8 at the rim, so next to '
         f'that pole f64 map coordinates themselves limit every implementation to about 4\u00b7eps/d radians '
-        f'(0.2 m at d = 3e-8); outside a 0.03 rad cap they too stay under 1 \u00b5m. Computed by {src}; '
+        f'(0.2 m at d = 3e-8); outside a 0.03 rad cap they too stay under 1 \u00b5m. Computed by sds.precision; '
         f'`sds precision SPEC` gives the same from the command line.</p></section>'
     )
 
 
 def _write_index(out: Path, blocks: List[str], toc: List[tuple], elapsed: float, argv: str) -> None:
-    try:
-        from . import __version__ as version
-    except Exception:
-        version = "unknown"
+    from ._core import __version__ as version
     nav = "".join(f'<a href="#{k}">{html.escape(t)}</a>' for k, t in toc)
     stamp = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
     doc = f"""<!DOCTYPE html>
@@ -364,14 +301,8 @@ def build_paper(
     if not only or "precision" in only:
         k += 1
         t0 = time.perf_counter()
-        try:
-            from . import precision as _p  # noqa: F401
-
-            used = hasattr(_p, "precision")
-        except Exception:
-            used = False
         rows = _precision_rows(PRECISION_SPECS, precision_grid)
-        blocks["precision"] = _precision_html(rows, precision_grid, used)
+        blocks["precision"] = _precision_html(rows, precision_grid)
         titles["precision"] = "Section 5.2: precision"
         progress(f"sds paper: [{k}/{total}] Section 5.2 precision (grid {precision_grid}): {time.perf_counter() - t0:.1f} s")
     if not only or "stats" in only:

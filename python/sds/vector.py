@@ -38,7 +38,7 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._api import Mapping
+from ._api import Mapping, _mapping
 
 __all__ = [
     "World",
@@ -411,7 +411,7 @@ def project_lines(
     """Project lon/lat polylines (degrees) with ``mapping`` onto a ``size`` pixel map: densified
     until straight to ``tol_px`` pixels, cut at the map's discontinuities and at its domain's rim.
     Returns polylines in map coordinates (x, y), each at least two points."""
-    m = mapping if isinstance(mapping, Mapping) else Mapping(mapping)
+    m = _mapping(mapping)
     if m.domain == "disc":
         raise ValueError(f"{m.spec} maps the disc, not the sphere: it has no world map")
     tol = tol_px * 2.0 / size
@@ -515,7 +515,7 @@ def _box(a: np.ndarray, ss: int) -> np.ndarray:
 
 def coverage(mapping: Union[str, Mapping], size: int, world: Optional[World] = None, ss: int = 2):
     """Per pixel: the fraction inside the map's domain and the fraction that is land (0..1)."""
-    m = mapping if isinstance(mapping, Mapping) else Mapping(mapping)
+    m = _mapping(mapping)
     x, y = pixel_grid(size, ss)
     lon, lat = m.inverse(x, y, degrees=True)
     inside = np.isfinite(lon) & np.isfinite(lat)
@@ -738,7 +738,7 @@ def tissot_ellipses(
     """
     from .analysis import tissot
 
-    m = mapping if isinstance(mapping, Mapping) else Mapping(mapping)
+    m = _mapping(mapping)
     if lats is None:
         lats = np.arange(-90.0 + step, 90.0, step)
     lons = np.arange(-180.0 + step / 2, 180.0, step)
@@ -786,7 +786,7 @@ def draw_map(
     """A world map of ``spec``: ocean and land fill (or ``raster``, an RGB(A) image already in the
     map's projection, ``size`` x ``size``), coastlines, borders, a graticule every
     ``graticule_step`` degrees (None: none) and optionally Tissot's indicatrices."""
-    m = spec if isinstance(spec, Mapping) else Mapping(spec)
+    m = _mapping(spec)
     if m.domain == "disc":
         raise ValueError(f"{m.spec} maps the disc, not the sphere: choose a hemisphere/, sphere/ or quincuncial/ spec")
     st = dict(STYLE, **(style or {}))

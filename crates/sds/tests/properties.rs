@@ -21,9 +21,6 @@
 //! ```text
 //! PROPTEST_CASES=200000 SDS_SWEEP_POINTS=1000000 cargo test -p sds --test properties --release
 //! ```
-//!
-//! Specs of the conformal method are skipped (with a note on stderr) while `disc/conformal` is a
-//! placeholder that returns NaN; they are checked as soon as it is implemented.
 
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4, PI};
 
@@ -269,27 +266,9 @@ fn chord(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
-fn conformal_ready() -> bool {
-    let m = sds::parse("disc/conformal").unwrap();
-    m.forward(0.3f64, 0.2f64).0.is_finite()
-}
-
-/// Every canonical spec plus the option variants (conformal ones only once it is implemented).
+/// Every canonical spec plus the option variants.
 fn cases() -> Vec<Case> {
-    let ready = conformal_ready();
-    let mut skipped = 0;
-    let mut out = Vec::new();
-    for s in sds::list_mappings().iter().map(String::as_str).chain(OPTION_SPECS.iter().copied()) {
-        if !ready && s.split(',').next().unwrap().ends_with("/conformal") {
-            skipped += 1;
-            continue;
-        }
-        out.push(Case::new(s));
-    }
-    if skipped > 0 {
-        eprintln!("note: {skipped} conformal specs skipped: disc/conformal still returns NaN (placeholder)");
-    }
-    out
+    sds::list_mappings().iter().map(String::as_str).chain(OPTION_SPECS.iter().copied()).map(Case::new).collect()
 }
 
 fn env_usize(name: &str, default: usize) -> usize {
@@ -767,7 +746,7 @@ fn push_out(d: Domain, x: f64, y: f64, steps: u64) -> (f64, f64) {
 /// The disc <-> square maps are odd in each coordinate, bit for bit (signed zeros included).
 #[test]
 fn prop_disc_square_maps_commute_with_axis_flips_bitwise() {
-    let methods: Vec<Method> = Method::ALL.into_iter().filter(|&me| me != Method::Conformal || conformal_ready()).collect();
+    let methods = Method::ALL;
     let strat = (0..methods.len(), 0..SHAPES, unit_f64(), unit_f64(), unit_f64());
     runner()
         .run(&strat, |(i, s, a, b, c)| {
