@@ -85,7 +85,7 @@ def test_geojson_input_and_antimeridian(tmp_path):
     look = lambda lon, lat: bool(w.mask.lookup(np.array([lon]), np.array([lat]))[0])  # noqa: E731
     assert look(12, 12) and not look(15, 15) and not look(25, 15)  # the hole is a hole
     assert look(179, 0) and look(-179, 0) and not look(160, 0) and not look(0, 0)
-    with pytest.raises(ValueError, match="no such data file"):
+    with pytest.raises(FileNotFoundError, match="no such data file: .*missing.json"):
         V.load_world(str(tmp_path / "missing.json"))
 
 

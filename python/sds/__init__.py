@@ -19,7 +19,7 @@ if _os.path.basename(_sys.argv[0] if _sys.argv else "") == "sds":
     _os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from ._api import Mapping, describe, list_mappings  # noqa: E402
-from ._core import __version__  # noqa: E402
+from ._core import SpecError, __version__  # noqa: E402
 from .analysis import Analysis, Tissot, analyze, tissot  # noqa: E402
 from .raster import read_image, reproject, tile_quincuncial, write_image  # noqa: F401, E402
 
@@ -41,4 +41,4 @@ def __getattr__(name: str):
 def __dir__():
     return sorted(set(globals()) | set(_LAZY))
 
-__all__ = ["Mapping", "list_mappings", "describe", "tissot", "analyze", "Tissot", "Analysis", "__version__"]
+__all__ = ["Mapping", "list_mappings", "describe", "tissot", "analyze", "Tissot", "Analysis", "SpecError", "__version__"]

@@ -25,19 +25,20 @@ def list_mappings() -> list[str]:
 
 
 def describe(spec: str) -> str:
-    """A one-line description of a spec (raises ValueError for a bad spec)."""
+    """A one-line description of a spec (raises :class:`sds.SpecError`, a ValueError, for a bad spec)."""
     return _core_mapping(spec, "describe").describe()
 
 
 def _core_mapping(spec: Any, where: str):
-    """The core mapping of a spec; a spec that is not a string, or not encodable text, is a
-    ValueError naming ``where`` (found by fuzzing: TypeError and UnicodeEncodeError leaked)."""
+    """The core mapping of a spec; a bad spec (also one that is not a string, or not encodable
+    text) is a :class:`sds.SpecError` naming ``where`` (found by fuzzing: TypeError and
+    UnicodeEncodeError leaked)."""
     if not isinstance(spec, str):
-        raise ValueError(f"{where}: spec must be a string such as 'disc/shirley', got {type(spec).__name__}")
+        raise _core.SpecError(f"{where}: spec must be a string such as 'disc/shirley', got {type(spec).__name__}")
     try:
         return _core._Mapping(spec)
     except UnicodeEncodeError:
-        raise ValueError(f"{where}: the spec {spec!r} is not valid UTF-8 text") from None
+        raise _core.SpecError(f"{where}: the spec {spec!r} is not valid UTF-8 text") from None
 
 
 def _real_array(x: Any, where: str, name: str) -> np.ndarray:
@@ -165,7 +166,8 @@ class Mapping:
     writes sphere points in degrees (plane points are unaffected). The GIL is released and
     large arrays use all cores (set ``RAYON_NUM_THREADS`` to limit).
 
-    Raises ValueError for a bad spec, with a message that lists what is valid.
+    Raises :class:`sds.SpecError` (a ValueError) for a bad spec, with a message that lists what is
+    valid.
     """
 
     __slots__ = ("_m",)

@@ -1,8 +1,15 @@
-"""Type stubs of the Rust extension (crates/sds-python). Use sds.Mapping, not this."""
+"""Type stubs of the Rust extension (crates/sds-python): every name of ``sds._core`` (checked by
+tests/test_errors.py::test_the_stub_covers_all_of_core). Use sds.Mapping, sds.reproject and the
+other public functions, not this."""
+from typing import Any, Optional
+
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+
+class SpecError(ValueError):
+    """A spec that names no mapping (or image space); sds.SpecError."""
 
 class _Mapping:
     def __init__(self, spec: str) -> None: ...
@@ -32,3 +39,24 @@ def format_rows(values: npt.NDArray[np.float64], n_cols: int) -> bytes:
     """Rows of %.17g numbers separated by spaces, one row a line (the CLI's output path)."""
 
 TISSOT_NAMES: list[str]  # a b D_A D_I h k theta_prime s omega
+
+# Images (python/sds/raster.py wraps these). File problems raise FileNotFoundError,
+# PermissionError, IsADirectoryError, NotADirectoryError or OSError; bad content ValueError; a bad
+# space name SpecError.
+DEFAULT_MAX_PIXELS: int
+RASTER_FILTERS: list[str]
+RASTER_MAX_ERROR: float
+
+def _raster_space(spec: str) -> tuple[str, str, bool, bool, bool]:
+    """(canonical name, "spherical" or "planar", disc-shaped, partial, quincuncial)."""
+def _reproject(src: npt.NDArray[Any], out: npt.NDArray[Any], from_space: str, to_space: str, filter: str, alpha: bool,
+               add_alpha: bool, background: list[float], tiles: int, progress: bool, max_error: float = ...) -> None: ...
+def _tile_quincuncial(x: npt.NDArray[np.float64], y: npt.NDArray[np.float64], ox: npt.NDArray[np.float64],
+                      oy: npt.NDArray[np.float64]) -> None: ...
+def _read_image(path: str, max_pixels: int, progress: bool = False) -> tuple[npt.NDArray[Any], str]: ...
+def _write_image(path: str, array: npt.NDArray[Any], matte: list[float], progress: bool = False) -> None: ...
+def _check_image_output(path: str) -> bool: ...
+def _probe_image(path: str, max_pixels: int) -> tuple[str, int, int, int, str, Optional[str]]: ...
+def _reproject_file(input: str, output: str, from_space: str, to_space: str, width: int, height: int, filter: str,
+                    alpha: bool, add_alpha: bool, background: list[float], memory: int, max_pixels: int, progress: bool,
+                    max_error: float = ...) -> None: ...

@@ -216,12 +216,12 @@ def _silence_stdout() -> None:
 
 
 def _mapping(spec: str):
-    """``sds.Mapping(spec)``, with the API's ValueError (which lists what is valid) as a usage error."""
+    """``sds.Mapping(spec)``, with the API's SpecError (which lists what is valid) as a usage error."""
     import sds
 
     try:
         return sds.Mapping(spec)
-    except ValueError as exc:
+    except sds.SpecError as exc:
         # the API's "Mapping: " prefix names the Python function, not what the user typed
         message = str(exc).strip().removeprefix("Mapping: ") or f"{spec!r} is not a valid mapping spec."
         if message[-1:].isalnum():

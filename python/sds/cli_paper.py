@@ -87,15 +87,17 @@ def cmd_draw(args: argparse.Namespace) -> int:
 
     try:
         world = vec.load_world(args.data)
-    except ValueError as exc:
+    except (OSError, ValueError) as exc:
         raise UsageError(str(exc) + ".") from None
     raster = None
     if args.raster:
         if not os.path.exists(args.raster):
             raise UsageError(f"no such image: {args.raster}.")
+        from PIL import Image
+
         try:
             img = F.world_image(os.path.abspath(args.raster))
-        except Exception as exc:
+        except (OSError, ValueError, Image.DecompressionBombError) as exc:  # Pillow's refusals; a bug is loud
             raise UsageError(f"cannot read {args.raster} as an image ({exc}).") from None
         h, w = img.shape[:2]
         if abs(w - 2 * h) > 1:

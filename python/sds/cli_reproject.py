@@ -68,10 +68,11 @@ def _parse_memory(text: str) -> int:
 
 def _space(spec: str, option: str):
     from . import raster
+    from ._core import SpecError
 
     try:
         return raster.space(spec)
-    except ValueError as exc:
+    except SpecError as exc:
         message = str(exc).strip()
         if message[-1:].isalnum():
             message += "."
@@ -193,9 +194,11 @@ def cmd_reproject(args: argparse.Namespace) -> int:
             raise UsageError(f"--background: {exc}.") from None
 
     # The output path first: a typo in OUT should not cost the decoding of IN.
+    # File problems (OSError: missing, no permission, a folder) and bad files (ValueError) alike
+    # are the user's to mend: a sentence that names the file, status 2.
     try:
         out_has_alpha = raster.check_output(args.output)
-    except ValueError as exc:
+    except (OSError, ValueError) as exc:
         raise UsageError(f"{exc}.") from None
     if _same_file(args.input, args.output):
         raise UsageError(
@@ -206,7 +209,7 @@ def cmd_reproject(args: argparse.Namespace) -> int:
     memory = _parse_memory(args.memory) if args.memory is not None else DEFAULT_MEMORY
     try:
         fmt, w, h, c, dtype_name, not_windowed = raster.probe_image(args.input, max_pixels=max_pixels)
-    except ValueError as exc:
+    except (OSError, ValueError) as exc:
         raise UsageError(f"{exc}.") from None
     import numpy as np
 
@@ -241,13 +244,13 @@ def cmd_reproject(args: argparse.Namespace) -> int:
                 background=bg_values, alpha=src_alpha, add_alpha=add_alpha, memory=memory, max_pixels=max_pixels,
                 progress=progress,
             )
-        except ValueError as exc:
+        except (OSError, ValueError) as exc:
             raise UsageError(f"{exc}.") from None
         return EXIT_OK
 
     try:
         image, fmt = raster.read_image_with_format(args.input, max_pixels=max_pixels, progress=progress)
-    except ValueError as exc:
+    except (OSError, ValueError) as exc:
         raise UsageError(f"{exc}.") from None
 
     try:
@@ -270,7 +273,7 @@ def cmd_reproject(args: argparse.Namespace) -> int:
     matte = list(background[:3])
     try:
         raster.write_image(args.output, result, background=matte, progress=progress)
-    except ValueError as exc:
+    except (OSError, ValueError) as exc:
         raise UsageError(f"{exc}.") from None
     return EXIT_OK
 

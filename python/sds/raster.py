@@ -58,7 +58,7 @@ class SpaceInfo:
 
     def __init__(self, spec: str):
         if not isinstance(spec, str):
-            raise ValueError(f"a map must be named by a string such as 'equirect' or 'sphere/lambert', not {spec!r}")
+            raise _core.SpecError(f"a map must be named by a string such as 'equirect' or 'sphere/lambert', not {spec!r}")
         self.name, self.kind, self.disc_shaped, self.partial, self.quincuncial = _core._raster_space(spec)
 
     @property
@@ -67,7 +67,8 @@ class SpaceInfo:
 
 
 def space(spec: str) -> SpaceInfo:
-    """Facts about a space name (raises ValueError listing what is valid for a bad name)."""
+    """Facts about a space name (raises :class:`sds.SpecError`, a ValueError, listing what is valid
+    for a bad name)."""
     return SpaceInfo(spec)
 
 
@@ -368,8 +369,9 @@ def read_image(path: Union[str, os.PathLike], max_pixels: int = DEFAULT_MAX_PIXE
     of dtype uint8, uint16 or float32 (C = 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA).
 
     The header is checked before the pixels are allocated: an image of more than ``max_pixels``
-    pixels is refused (a guard against decompression bombs). Missing, empty, truncated and corrupt
-    files raise ValueError with a sentence that names the file.
+    pixels is refused (a guard against decompression bombs). A file that cannot be opened raises
+    the OSError of its kind (FileNotFoundError, PermissionError, IsADirectoryError); an empty,
+    truncated, corrupt or too large one ValueError. The message names the file either way.
     """
     if not isinstance(max_pixels, (int, np.integer)) or max_pixels < 1:
         raise ValueError(f"sds.read_image: max_pixels must be a positive integer, not {max_pixels!r}")
@@ -384,7 +386,7 @@ def read_image_with_format(path, max_pixels: int = DEFAULT_MAX_PIXELS, progress:
 
 def probe_image(path: Union[str, os.PathLike], max_pixels: int = DEFAULT_MAX_PIXELS):
     """The header of an image file, no pixel decoded: (format, width, height, channels, dtype
-    name, why it cannot be read by windows or None). ValueError with a sentence for bad files."""
+    name, why it cannot be read by windows or None). Errors as :func:`read_image`."""
     return _core._probe_image(os.fspath(path), int(max_pixels))
 
 
@@ -393,15 +395,17 @@ def reproject_file(input, output, to: str, from_: str, size: Tuple[int, int], fi
                    progress: bool = False) -> None:
     """``sds reproject``'s out-of-core path: a TIFF file (read by windows) into a PNG or TIFF file
     (written by bands) using about ``memory`` bytes; ``size`` is (height, width). The pixels are
-    those :func:`reproject` computes. See docs/reproject.md."""
+    those :func:`reproject` computes; errors as :func:`read_image` and :func:`write_image`. See
+    docs/reproject.md."""
     h, w = size
     _core._reproject_file(os.fspath(input), os.fspath(output), from_, to, int(w), int(h), filter, bool(alpha),
                           bool(add_alpha), [float(v) for v in background], int(memory), int(max_pixels), bool(progress))
 
 
 def check_output(path: Union[str, os.PathLike]) -> bool:
-    """Raise ValueError unless ``path`` has an image extension and its folder exists; return
-    whether its format holds alpha (PNG, TIFF, OpenEXR)."""
+    """Raise ValueError unless ``path`` has an image extension, FileNotFoundError unless its folder
+    exists (NotADirectoryError where that is a file, IsADirectoryError where ``path`` is a
+    folder); return whether its format holds alpha (PNG, TIFF, OpenEXR)."""
     return bool(_core._check_image_output(os.fspath(path)))
 
 
@@ -415,7 +419,8 @@ def write_image(
     uint8 is written as 8-bit, uint16 as 16-bit (PNG, TIFF); floats as 16-bit PNG or 8-bit JPEG
     clamped to 0..1, as 32-bit float in TIFF, OpenEXR and HDR (integers are scaled to 0..1
     there). Formats without alpha (JPEG, HDR) get the alpha composited over ``background``.
-    PNG uses fast compression.
+    PNG uses fast compression. Errors as :func:`check_output`, and PermissionError (or the OSError
+    of the OS's reason) where the file cannot be written.
     """
     arr = np.asarray(array)
     if arr.ndim == 2:

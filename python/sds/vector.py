@@ -114,13 +114,15 @@ class World:
 
 def load_world(data: Union[str, os.PathLike, None] = None) -> World:
     """Load vector data: ``None`` or ``'110m'`` (embedded Natural Earth countries 1:110m),
-    ``'50m'``, ``'land-110m'``, ``'land-50m'``, or a path to a GeoJSON or TopoJSON file."""
+    ``'50m'``, ``'land-110m'``, ``'land-50m'``, or a path to a GeoJSON or TopoJSON file.
+    FileNotFoundError for a path that is not there (PermissionError and the like for one that
+    cannot be read), ValueError for a file that is not GeoJSON or TopoJSON."""
     key = "110m" if data is None else str(data)
     if key in EMBEDDED:
         return _load_cached(str(data_path(EMBEDDED[key])), key)
     path = Path(key)
     if not path.exists():
-        raise ValueError(
+        raise FileNotFoundError(
             f"no such data file: {key} (give a GeoJSON or TopoJSON file, or one of the embedded "
             f"sets: {', '.join(EMBEDDED)})"
         )
@@ -132,7 +134,9 @@ def _load_cached(path: str, name: str) -> World:
     try:
         with open(path, "r", encoding="utf-8") as f:
             doc = json.load(f)
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+    except OSError as exc:  # the file cannot be read: the same kind (PermissionError, ...), a sentence
+        raise type(exc)(f"cannot read {path}: {(exc.strerror or str(exc)).lower()}") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"cannot read {path} as GeoJSON or TopoJSON: {exc}") from None
     if not isinstance(doc, dict) or "type" not in doc:
         raise ValueError(f"{path} is not GeoJSON or TopoJSON (no 'type' member)")

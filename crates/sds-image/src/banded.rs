@@ -12,7 +12,7 @@ use sds::raster::{Banded, Options, RasterError, Sample, Space, Window};
 use tiff::decoder::{ChunkType, Decoder, DecodingSampleType};
 use tiff::tags::Tag;
 
-use crate::{atomic_write, check_output, enc_err, expand_grey, io_text, megapixels, png_rows, show, to_f32, FileError, OutFormat, Owned, SamplesRef};
+use crate::{atomic_write, check_output, enc_err, expand_grey, io_err, megapixels, png_rows, show, to_f32, FileError, OutFormat, Owned, SamplesRef};
 
 /// A sample type that can be written band by band.
 pub trait BandSample: Sample + bytemuck::Pod + Default {
@@ -62,7 +62,7 @@ impl Header {
 pub fn probe(path: &Path, max_pixels: u64) -> Result<Header, FileError> {
     let p = show(path);
     let reader = crate::open_reader(path)?;
-    let reader = reader.with_guessed_format().map_err(|e| format!("cannot read {p}: {}", io_text(&e)))?;
+    let reader = reader.with_guessed_format().map_err(|e| io_err(&format!("cannot read {p}"), &e))?;
     let format = reader.format();
     let decoder = match crate::header_decoder(reader, &p, max_pixels) {
         Ok(d) => d,
@@ -116,8 +116,8 @@ impl TiffWindows {
     /// crate decodes. Decoded chunks are cached up to `cache_bytes` (at least one chunk).
     pub fn open(path: &Path, max_pixels: u64, cache_bytes: u64) -> Result<TiffWindows, FileError> {
         let p = show(path);
-        let file = File::open(path).map_err(|e| format!("cannot read {p}: {}", io_text(&e)))?;
-        let bad = |e: tiff::TiffError| FileError(format!("cannot read {p}: it is not a valid TIFF file ({})", enc_err(e)));
+        let file = File::open(path).map_err(|e| io_err(&format!("cannot read {p}"), &e))?;
+        let bad = |e: tiff::TiffError| FileError::from(format!("cannot read {p}: it is not a valid TIFF file ({})", enc_err(e)));
         let mut decoder = Decoder::new(BufReader::with_capacity(1 << 16, file)).map_err(bad)?;
         let (w, h) = decoder.dimensions().map_err(bad)?;
         let pixels = w as u64 * h as u64;
@@ -398,7 +398,7 @@ fn run<T: BandSample>(job: &FileJob<'_>, mut reader: TiffWindows) -> Result<(), 
     let FileJob { input, output, from, to, size, opts, memory, progress } = *job;
     let p = show(input);
     let (sw, sh, sc) = (reader.width, reader.height, reader.channels);
-    let mut banded = Banded::new((sw, sh, sc), from, size, to, opts).map_err(|e| FileError(e.0))?;
+    let mut banded = Banded::new((sw, sh, sc), from, size, to, opts).map_err(|e| FileError::from(e.0))?;
     let ts = std::mem::size_of::<T>();
     let dch = banded.channels();
     // A quarter for the band and its coordinates, a quarter for the chunk cache, half for the
@@ -427,7 +427,7 @@ fn run<T: BandSample>(job: &FileJob<'_>, mut reader: TiffWindows) -> Result<(), 
     let r = write_bands::<T>(output, size.0, size.1, dch, band_rows, &mut fill);
     // A read error is a sentence about IN already: pass it on without "cannot write OUT".
     r.map_err(|e| match e.0.find("cannot read ") {
-        Some(i) => FileError(e.0[i..].to_string()),
+        Some(i) => FileError(e.0[i..].to_string(), e.1),
         None => e,
     })
 }

@@ -24,14 +24,23 @@ pub mod banded;
 
 use image::{ColorType, ExtendedColorType, ImageDecoder, ImageEncoder, ImageReader, Limits};
 
-/// A problem with a file, as a sentence.
+/// A problem with a file, as a sentence that names it; with the kind of the OS's error where the
+/// file or its folder could not be opened, read or written (missing, no permission, a folder),
+/// `None` where the file is there but its content or name is wrong (corrupt, truncated, empty,
+/// too large, an unknown extension). The Python binding raises the matching OSError or a
+/// ValueError from it.
 #[derive(Debug)]
-pub struct FileError(pub String);
+pub struct FileError(pub String, pub Option<std::io::ErrorKind>);
 
 impl From<String> for FileError {
     fn from(s: String) -> Self {
-        FileError(s)
+        FileError(s, None)
     }
+}
+
+/// `what` (a sentence that names the file), then the OS's reason, keeping its kind.
+pub(crate) fn io_err(what: &str, e: &std::io::Error) -> FileError {
+    FileError(format!("{what}: {}", io_text(e)), Some(e.kind()))
 }
 
 /// Default limit of decoded pixels: 16384 x 16384 (a 1 GiB RGBA8 image).
@@ -89,17 +98,17 @@ pub fn read(path: &Path, max_pixels: u64) -> Result<Decoded, FileError> {
 pub(crate) fn open_reader(path: &Path) -> Result<ImageReader<BufReader<File>>, FileError> {
     let p = show(path);
     let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => format!("cannot read {p}: there is no such file"),
-        std::io::ErrorKind::PermissionDenied => format!("cannot read {p}: permission denied"),
-        _ => format!("cannot read {p}: {}", io_text(&e)),
+        std::io::ErrorKind::NotFound => FileError(format!("cannot read {p}: there is no such file"), Some(e.kind())),
+        std::io::ErrorKind::PermissionDenied => FileError(format!("cannot read {p}: permission denied"), Some(e.kind())),
+        _ => io_err(&format!("cannot read {p}"), &e),
     })?;
     if meta.is_dir() {
-        return Err(format!("cannot read {p}: it is a folder, not an image file").into());
+        return Err(FileError(format!("cannot read {p}: it is a folder, not an image file"), Some(std::io::ErrorKind::IsADirectory)));
     }
     if meta.len() == 0 {
         return Err(format!("cannot read {p}: the file is empty").into());
     }
-    let file = File::open(path).map_err(|e| format!("cannot read {p}: {}", io_text(&e)))?;
+    let file = File::open(path).map_err(|e| io_err(&format!("cannot read {p}"), &e))?;
     let mut reader = ImageReader::new(BufReader::with_capacity(1 << 16, file));
     if let Ok(f) = image::ImageFormat::from_path(path) {
         reader.set_format(f);
@@ -139,11 +148,11 @@ fn header<'a, R: BufRead + Seek + 'a>(reader: ImageReader<R>, p: &str, max_pixel
     // that the image's data ends with its end-of-image marker.
     let mut reader = if format == image::ImageFormat::Jpeg {
         let mut inner = reader.into_inner();
-        let complete = jpeg_is_complete(&mut inner).map_err(|e| format!("cannot read {p}: {}", io_text(&e)))?;
+        let complete = jpeg_is_complete(&mut inner).map_err(|e| io_err(&format!("cannot read {p}"), &e))?;
         if !complete {
             return Err(format!("cannot read {p}: the JPEG file is truncated (its end-of-image marker is missing)").into());
         }
-        inner.seek(std::io::SeekFrom::Start(0)).map_err(|e| format!("cannot read {p}: {}", io_text(&e)))?;
+        inner.seek(std::io::SeekFrom::Start(0)).map_err(|e| io_err(&format!("cannot read {p}"), &e))?;
         ImageReader::with_format(inner, format)
     } else {
         reader
@@ -173,7 +182,7 @@ fn header<'a, R: BufRead + Seek + 'a>(reader: ImageReader<R>, p: &str, max_pixel
 
 /// The decoder behind [`read`] and [`decode_bytes`]; `p` names the source in messages.
 fn decode<R: BufRead + Seek>(reader: ImageReader<R>, p: &str, max_pixels: u64) -> Result<Decoded, FileError> {
-    let reader = reader.with_guessed_format().map_err(|e| format!("cannot read {p}: {}", io_text(&e)))?;
+    let reader = reader.with_guessed_format().map_err(|e| io_err(&format!("cannot read {p}"), &e))?;
     let (mut decoder, fname) = header(reader, p, max_pixels)?;
     let (w, h) = decoder.dimensions();
     let pixels = w as u64 * h as u64;
@@ -275,20 +284,20 @@ fn decode_error(p: &str, fname: &str, e: image::ImageError) -> FileError {
     use image::ImageError as E;
     let detail = match &e {
         E::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
-            return FileError(format!("cannot read {p}: the {fname} file is truncated (it ends before its last pixel)"))
+            return FileError::from(format!("cannot read {p}: the {fname} file is truncated (it ends before its last pixel)"))
         }
         E::IoError(io) => io_text(io),
         E::Limits(l) => {
-            return FileError(format!("cannot read {p}: decoding it would take more memory than allowed ({l})"))
+            return FileError::from(format!("cannot read {p}: decoding it would take more memory than allowed ({l})"))
         }
-        E::Unsupported(u) => return FileError(format!("cannot read {p}: this kind of {fname} is not supported ({u})")),
+        E::Unsupported(u) => return FileError::from(format!("cannot read {p}: this kind of {fname} is not supported ({u})")),
         other => other.to_string(),
     };
     let lower = detail.to_lowercase();
     if lower.contains("eof") || lower.contains("end of file") || lower.contains("truncat") || lower.contains("no more data") {
-        return FileError(format!("cannot read {p}: the {fname} file is truncated ({})", detail.trim_end_matches('.')));
+        return FileError::from(format!("cannot read {p}: the {fname} file is truncated ({})", detail.trim_end_matches('.')));
     }
-    FileError(format!("cannot read {p}: it is not a valid {fname} file ({})", detail.trim_end_matches('.')))
+    FileError::from(format!("cannot read {p}: it is not a valid {fname} file ({})", detail.trim_end_matches('.')))
 }
 
 /// The output formats, by extension.
@@ -348,11 +357,14 @@ pub fn check_output(path: &Path) -> Result<OutFormat, FileError> {
     };
     match std::fs::metadata(&dir) {
         Ok(m) if m.is_dir() => {}
-        Ok(_) => return Err(format!("cannot write {p}: {} is not a folder", show(&dir)).into()),
-        Err(_) => return Err(format!("cannot write {p}: the folder {} does not exist", show(&dir)).into()),
+        Ok(_) => return Err(FileError(format!("cannot write {p}: {} is not a folder", show(&dir)), Some(std::io::ErrorKind::NotADirectory))),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(FileError(format!("cannot write {p}: the folder {} does not exist", show(&dir)), Some(e.kind())))
+        }
+        Err(e) => return Err(io_err(&format!("cannot write {p}: the folder {}", show(&dir)), &e)),
     }
     if path.is_dir() {
-        return Err(format!("cannot write {p}: it is a folder").into());
+        return Err(FileError(format!("cannot write {p}: it is a folder"), Some(std::io::ErrorKind::IsADirectory)));
     }
     Ok(format)
 }
@@ -374,19 +386,19 @@ where
         TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
     ));
     let file = File::options().write(true).create_new(true).open(&tmp).map_err(|e| match e.kind() {
-        std::io::ErrorKind::PermissionDenied => format!("cannot write {p}: permission denied in the folder {}", show(&dir)),
-        _ => format!("cannot write {p}: {}", io_text(&e)),
+        std::io::ErrorKind::PermissionDenied => FileError(format!("cannot write {p}: permission denied in the folder {}", show(&dir)), Some(e.kind())),
+        _ => io_err(&format!("cannot write {p}"), &e),
     })?;
     let mut guard = TempFile(Some(tmp.clone()));
     let mut w = BufWriter::with_capacity(1 << 20, file);
     body(&mut w).map_err(|e| format!("cannot write {p}: {e}"))?;
-    let file = w.into_inner().map_err(|e| format!("cannot write {p}: {}", io_text(e.error())))?;
+    let file = w.into_inner().map_err(|e| io_err(&format!("cannot write {p}"), e.error()))?;
     // Keep the permissions of a file that is replaced.
     if let Ok(m) = std::fs::metadata(path) {
         let _ = file.set_permissions(m.permissions());
     }
     drop(file);
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {p}: {}", io_text(&e)))?;
+    std::fs::rename(&tmp, path).map_err(|e| io_err(&format!("cannot write {p}"), &e))?;
     guard.0 = None;
     Ok(())
 }

@@ -8,6 +8,17 @@ use pyo3::prelude::*;
 
 mod format;
 
+pyo3::create_exception!(
+    sds,
+    SpecError,
+    PyValueError,
+    "A spec that names no mapping (or image space), with the parser's sentence: what is wrong and what is valid. A ValueError."
+);
+
+fn spec_err(message: impl Into<String>) -> PyErr {
+    SpecError::new_err(message.into())
+}
+
 /// A parsed mapping (see sds.Mapping for the documented Python API).
 #[pyclass(frozen, name = "_Mapping", module = "sds._core")]
 struct PyMapping {
@@ -41,7 +52,7 @@ where
 impl PyMapping {
     #[new]
     fn new(spec: &str) -> PyResult<Self> {
-        sds::parse(spec).map(|inner| PyMapping { inner }).map_err(|e| PyValueError::new_err(e.0))
+        sds::parse(spec).map(|inner| PyMapping { inner }).map_err(|e| spec_err(e.0))
     }
 
     #[getter]
@@ -189,6 +200,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyMapping>()?;
     m.add_function(wrap_pyfunction!(list_mappings, m)?)?;
     m.add_function(wrap_pyfunction!(format_rows, m)?)?;
+    m.add("SpecError", m.py().get_type::<SpecError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("TISSOT_NAMES", sds::Tissot::NAMES.to_vec())?;
     register_raster(m)?;
@@ -209,6 +221,24 @@ use std::time::Instant;
 
 fn raster_err(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
+}
+
+/// A file problem as Python's exception of its kind: the OSError subclass of the OS's reason
+/// (FileNotFoundError, PermissionError, IsADirectoryError, NotADirectoryError, else OSError)
+/// where the file or its folder could not be opened, read or written; a ValueError where the
+/// file is there but its content or its name is wrong (corrupt, truncated, too large, empty, an
+/// unknown extension). The message names the file either way.
+fn file_err(e: image_io::FileError) -> PyErr {
+    use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyNotADirectoryError, PyOSError, PyPermissionError};
+    use std::io::ErrorKind as K;
+    match e.1 {
+        None => PyValueError::new_err(e.0),
+        Some(K::NotFound) => PyFileNotFoundError::new_err(e.0),
+        Some(K::PermissionDenied) => PyPermissionError::new_err(e.0),
+        Some(K::IsADirectory) => PyIsADirectoryError::new_err(e.0),
+        Some(K::NotADirectory) => PyNotADirectoryError::new_err(e.0),
+        Some(_) => PyOSError::new_err(e.0),
+    }
 }
 
 /// A one-line progress bar on stderr (only when asked: the caller checks for a terminal).
@@ -256,7 +286,7 @@ impl ProgressBar {
 /// Space facts for Python: (canonical name, "spherical"|"planar", disc-shaped, partial, quincuncial).
 #[pyfunction]
 fn _raster_space(spec: &str) -> PyResult<(String, &'static str, bool, bool, bool)> {
-    let s = sds::raster::Space::parse(spec).map_err(raster_err)?;
+    let s = sds::raster::Space::parse(spec).map_err(|e| spec_err(e.0))?;
     let kind = match s.kind() {
         sds::raster::Kind::Spherical => "spherical",
         sds::raster::Kind::Planar => "planar",
@@ -308,8 +338,8 @@ fn _reproject<'py>(
     max_error: f64,
 ) -> PyResult<()> {
     use sds::raster::{Filter, Options, Space};
-    let from = Space::parse(from_space).map_err(raster_err)?;
-    let to = Space::parse(to_space).map_err(raster_err)?;
+    let from = Space::parse(from_space).map_err(|e| spec_err(e.0))?;
+    let to = Space::parse(to_space).map_err(|e| spec_err(e.0))?;
     let opts = Options { filter: Filter::parse(filter).map_err(raster_err)?, alpha, add_alpha, background, tiles, max_error };
     macro_rules! try_type {
         ($t:ty) => {
@@ -361,7 +391,7 @@ fn _read_image<'py>(py: Python<'py>, path: std::path::PathBuf, max_pixels: u64, 
     if progress {
         eprint!("\r\x1b[K");
     }
-    let d = decoded.map_err(|e| PyValueError::new_err(e.0))?;
+    let d = decoded.map_err(file_err)?;
     let shape = (d.height, d.width, d.channels);
     let arr = match d.samples {
         image_io::Samples::U8(v) => numpy::ndarray::Array3::from_shape_vec(shape, v).map(|a| a.into_pyarray(py).into_any()),
@@ -376,7 +406,7 @@ fn _read_image<'py>(py: Python<'py>, path: std::path::PathBuf, max_pixels: u64, 
 /// whether the format holds alpha.
 #[pyfunction]
 fn _check_image_output(path: std::path::PathBuf) -> PyResult<bool> {
-    image_io::check_output(&path).map(|f| f.has_alpha()).map_err(|e| PyValueError::new_err(e.0))
+    image_io::check_output(&path).map(|f| f.has_alpha()).map_err(file_err)
 }
 
 /// Write a C-contiguous (H, W, C) array (uint8, uint16, float32, float64) atomically.
@@ -396,7 +426,7 @@ fn _write_image<'py>(py: Python<'py>, path: std::path::PathBuf, array: &Bound<'p
                 if progress {
                     eprint!("\r\x1b[K");
                 }
-                return r.map_err(|e| PyValueError::new_err(e.0));
+                return r.map_err(file_err);
             }
         };
     }
@@ -411,7 +441,7 @@ fn _write_image<'py>(py: Python<'py>, path: std::path::PathBuf, array: &Bound<'p
 /// read by windows or None), the pixel count checked against `max_pixels`.
 #[pyfunction]
 fn _probe_image(path: std::path::PathBuf, max_pixels: u64) -> PyResult<(&'static str, usize, usize, usize, &'static str, Option<String>)> {
-    let h = image_io::banded::probe(&path, max_pixels).map_err(|e| PyValueError::new_err(e.0))?;
+    let h = image_io::banded::probe(&path, max_pixels).map_err(file_err)?;
     Ok((h.format, h.width, h.height, h.channels, h.sample, h.not_windowed))
 }
 
@@ -438,8 +468,8 @@ fn _reproject_file(
     max_error: f64,
 ) -> PyResult<()> {
     use sds::raster::{Filter, Options, Space};
-    let from = Space::parse(from_space).map_err(raster_err)?;
-    let to = Space::parse(to_space).map_err(raster_err)?;
+    let from = Space::parse(from_space).map_err(|e| spec_err(e.0))?;
+    let to = Space::parse(to_space).map_err(|e| spec_err(e.0))?;
     let opts = Options { filter: Filter::parse(filter).map_err(raster_err)?, alpha, add_alpha, background, tiles: 1, max_error };
     let bar = ProgressBar::new("sds: reprojecting in bands".into(), progress);
     let result = py.detach(|| {
@@ -447,7 +477,7 @@ fn _reproject_file(
         image_io::banded::reproject_file(&input, &output, &from, &to, (width, height), &opts, memory, max_pixels, Some(&cb))
     });
     bar.finish();
-    result.map_err(|e| PyValueError::new_err(e.0))
+    result.map_err(file_err)
 }
 
 fn register_raster(m: &Bound<'_, PyModule>) -> PyResult<()> {
