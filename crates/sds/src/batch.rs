@@ -292,13 +292,15 @@ pub mod simd {
         }
     }
 
-    /// Does the CPU have AVX-512F and DQ (and the copies are not turned off)? For the
-    /// hand-written AVX-512 kernels (batch/avx512.rs; DQ for the bitwise operations on doubles).
+    /// Does the CPU have AVX-512F and DQ (and the copies are not turned off, nor the AVX-512
+    /// kernels by [`avx512_forced_off`])? For the hand-written AVX-512 kernels (batch/avx512.rs;
+    /// DQ for the bitwise operations on doubles).
     pub fn avx512() -> bool {
         #[cfg(target_arch = "x86_64")]
         {
             !OFF.load(Ordering::Relaxed)
                 && !baseline_here()
+                && !avx512_forced_off()
                 && std::arch::is_x86_feature_detected!("avx512f")
                 && std::arch::is_x86_feature_detected!("avx512dq")
         }
@@ -306,6 +308,14 @@ pub mod simd {
         {
             false
         }
+    }
+
+    /// `SDS_NO_AVX512=1` in the environment (read once): the AVX-512 kernels stay off although the
+    /// CPU has them, and the kernels run the AVX2 or baseline loops they run on a CPU without
+    /// AVX-512 (the same bits): to try that path, and its tests' skips, on a machine with AVX-512.
+    pub fn avx512_forced_off() -> bool {
+        static FORCED_OFF: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *FORCED_OFF.get_or_init(|| std::env::var("SDS_NO_AVX512").is_ok_and(|v| v == "1"))
     }
 
     /// [`super::directions`] compiled for AVX2 + FMA.

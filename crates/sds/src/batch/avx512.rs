@@ -347,16 +347,89 @@ pub(super) unsafe fn conformal_disc_to_square(a: &[f64], b: &[f64], oa: &mut [f6
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
+    use crate::batch::simd::{self, BASELINE};
+    use crate::batch::special;
+    use crate::disc_square::Method;
+    use crate::spec::parse;
 
-    fn have() -> bool {
-        std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512dq")
+    /// What an AVX-512 test does on a CPU with (`cpu`) or without AVX-512F and DQ, with
+    /// `SDS_NO_AVX512=1` (`forced_off`) and `SDS_REQUIRE_AVX512=1` (`require`) or not: run
+    /// (`Ok(None)`), skip for the reason given (`Ok(Some(why))`), or fail with the message (`Err`).
+    pub(in crate::batch) fn decide(test: &str, cpu: bool, forced_off: bool, require: bool) -> Result<Option<&'static str>, String> {
+        if cpu && !forced_off {
+            return Ok(None);
+        }
+        let why = if forced_off { "SDS_NO_AVX512=1 turns the AVX-512 kernels off" } else { "no AVX-512F/DQ on this CPU" };
+        if require {
+            return Err(format!("{test}: SDS_REQUIRE_AVX512=1, but {why}: the AVX-512 kernels cannot be tested here"));
+        }
+        Ok(Some(why))
+    }
+
+    /// Whether an AVX-512 test can run here ([`decide`] on this CPU and environment). Where the
+    /// build machine lacks AVX-512 (or `SDS_NO_AVX512=1` at build time) the tests are `ignore`d
+    /// (see build.rs) and cargo reports them so; this catches a binary run on another CPU than it
+    /// was built on, or `SDS_NO_AVX512=1` set only at run time: it prints "skipped" and the
+    /// reason, and panics (a failure) with `SDS_REQUIRE_AVX512=1`.
+    pub(in crate::batch) fn can_run(test: &str) -> bool {
+        let cpu = std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512dq");
+        let require = std::env::var("SDS_REQUIRE_AVX512").is_ok_and(|v| v == "1");
+        match decide(test, cpu, simd::avx512_forced_off(), require) {
+            Ok(None) => true,
+            Ok(Some(why)) => {
+                eprintln!("{test}: skipped: {why} (SDS_REQUIRE_AVX512=1 makes this a failure)");
+                false
+            }
+            Err(message) => panic!("{message}"),
+        }
+    }
+
+    /// The skip logic on every CPU: runs only with AVX-512 and no `SDS_NO_AVX512=1`; otherwise
+    /// a skip with the reason, or, with `SDS_REQUIRE_AVX512=1`, a failure that names the test and
+    /// the reason. (Not ignored without AVX-512: this is the part that runs there.)
+    #[test]
+    fn the_skip_decision() {
+        assert_eq!(decide("t", true, false, false), Ok(None));
+        assert_eq!(decide("t", true, false, true), Ok(None));
+        assert_eq!(decide("t", false, false, false), Ok(Some("no AVX-512F/DQ on this CPU")));
+        assert_eq!(decide("t", true, true, false), Ok(Some("SDS_NO_AVX512=1 turns the AVX-512 kernels off")));
+        assert_eq!(decide("t", false, true, false), Ok(Some("SDS_NO_AVX512=1 turns the AVX-512 kernels off")));
+        for (cpu, off) in [(false, false), (true, true), (false, true)] {
+            let e = decide("kernel_test", cpu, off, true).unwrap_err();
+            assert!(e.starts_with("kernel_test: SDS_REQUIRE_AVX512=1, but ") && e.ends_with("cannot be tested here"), "{e}");
+        }
+        // The dispatch agrees: with SDS_NO_AVX512=1 no AVX-512 kernel is chosen.
+        if simd::avx512_forced_off() {
+            assert!(!simd::avx512());
+        }
+    }
+
+    /// Points per call in these tests: below the parallel threshold, and not a multiple of 8 (a
+    /// tail every call).
+    const PART: usize = 10_007;
+
+    /// `f` over `pts` in calls below the parallel threshold on this thread (chunks of [`PART`]
+    /// points; the bits of x then y of each): with `baseline`, the baseline loops (no AVX2, no
+    /// AVX-512), else what the dispatch picks on this CPU.
+    pub(in crate::batch) fn on_this_thread(pts: &[(f64, f64)], baseline: bool, f: impl Fn(&[f64], &[f64], &mut [f64], &mut [f64])) -> Vec<u64> {
+        BASELINE.with(|b| b.set(baseline));
+        let mut out = Vec::with_capacity(2 * pts.len());
+        for c in pts.chunks(PART) {
+            let (a, b): (Vec<f64>, Vec<f64>) = c.iter().copied().unzip();
+            let (mut x, mut y) = (vec![0.0; c.len()], vec![0.0; c.len()]);
+            f(&a, &b, &mut x, &mut y);
+            out.extend(x.iter().chain(&y).map(|t| t.to_bits()));
+        }
+        BASELINE.with(|b| b.set(false));
+        out
     }
 
     #[test]
+    #[cfg_attr(sds_no_avx512, ignore = "no AVX-512F/DQ on this CPU, or SDS_NO_AVX512=1 (SDS_REQUIRE_AVX512=1 makes this a failure)")]
     fn sqrt_rounds_correctly() {
-        if !have() {
+        if !can_run("sqrt_rounds_correctly") {
             return;
         }
         let mut s = 7u64;
@@ -377,5 +450,62 @@ mod tests {
         }
         let bad: Vec<_> = x.iter().zip(&o).filter(|(a, b)| a.sqrt().to_bits() != b.to_bits()).take(5).collect();
         assert!(bad.is_empty(), "{bad:?}");
+    }
+
+    /// Each kernel, called directly, gives the bits of the baseline loop (the mapping on slices
+    /// with no AVX2 and no AVX-512) on the awkward point sets of special.rs, and computes the
+    /// points itself: of uniform points in the domain, under 1 % go to its scalar fallback.
+    #[test]
+    #[cfg_attr(sds_no_avx512, ignore = "no AVX-512F/DQ on this CPU, or SDS_NO_AVX512=1 (SDS_REQUIRE_AVX512=1 makes this a failure)")]
+    fn kernels_give_the_baseline_bits() {
+        if !can_run("kernels_give_the_baseline_bits") {
+            return;
+        }
+        type Main = fn(f64, f64) -> (f64, f64, bool);
+        let mut g = special::tests::Lcg(11);
+        let mut uniform = |disc: bool| -> Vec<(f64, f64)> {
+            let pts = (0..100_000).map(|_| (2.0 * g.unit() - 1.0, 2.0 * g.unit() - 1.0));
+            pts.filter(|&(a, b)| !disc || a * a + b * b <= 1.0).collect()
+        };
+        let (disc_uniform, square_uniform) = (uniform(true), uniform(false));
+        let disc = special::disc_kernel_tests::disc_points_all(200_000);
+        let square = special::disc_kernel_tests::square_points(200_000);
+        let cases: [(&str, bool, super::super::Avx512Kernel, Main, &[(f64, f64)], &[(f64, f64)]); 3] = [
+            ("disc/elliptical", true, elliptical_disc_to_square, special::elliptical_disc_to_square, &disc, &disc_uniform),
+            ("disc/conformal", true, conformal_disc_to_square, special::conformal_disc_to_square, &disc, &disc_uniform),
+            ("disc/elliptical", false, elliptical_square_to_disc, special::elliptical_square_to_disc, &square, &square_uniform),
+        ];
+        for (spec, forward, kernel, main, awkward, uniform) in cases {
+            let m = parse(spec).unwrap();
+            let method = if spec.ends_with("conformal") { Method::Conformal } else { Method::Elliptical };
+            let redone = core::cell::Cell::new(0usize);
+            let scalar = |p: f64, q: f64| {
+                redone.set(redone.get() + 1);
+                match main(p, q) {
+                    (x, y, false) => (x, y),
+                    _ if forward => super::super::disc_forward(method, p, q),
+                    _ => super::super::disc_inverse(method, p, q),
+                }
+            };
+            for (pts, what) in [(awkward, "awkward"), (uniform, "uniform")] {
+                let base = on_this_thread(pts, true, |a, b, x, y| {
+                    if forward { m.forward_f64(a, b, x, y, false) } else { m.inverse_f64(a, b, x, y, false) }.unwrap()
+                });
+                redone.set(0);
+                let mut got = Vec::with_capacity(2 * pts.len());
+                for c in pts.chunks(PART) {
+                    let (a, b): (Vec<f64>, Vec<f64>) = c.iter().copied().unzip();
+                    let (mut x, mut y) = (vec![0.0; c.len()], vec![0.0; c.len()]);
+                    // SAFETY: AVX-512F and DQ checked by can_run.
+                    unsafe { kernel(&a, &b, &mut x, &mut y, &scalar) };
+                    got.extend(x.iter().chain(&y).map(|t| t.to_bits()));
+                }
+                let first = got.iter().zip(&base).position(|(g, b)| g != b);
+                assert!(first.is_none(), "{spec} forward={forward} {what}: the AVX-512 kernel differs from the baseline at output {first:?}");
+                let share = redone.get() as f64 / pts.len() as f64;
+                eprintln!("{spec} forward={forward}: {} {what} points, {:.3} % through the scalar fallback", pts.len(), 100.0 * share);
+                assert!(what == "awkward" || share < 0.01, "{spec} forward={forward}: {:.2} % of uniform points through the scalar fallback", 100.0 * share);
+            }
+        }
     }
 }

@@ -399,6 +399,31 @@ mod tests {
         }
     }
 
+    /// The conformal forward's AVX-512 path ([`super::conformal_staged`]: three passes a chunk,
+    /// the hand-written kernel in the middle) gives the bits of the baseline loop, every
+    /// projection, radians and degrees.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    #[cfg_attr(sds_no_avx512, ignore = "no AVX-512F/DQ on this CPU, or SDS_NO_AVX512=1 (SDS_REQUIRE_AVX512=1 makes this a failure)")]
+    fn conformal_avx512_path_gives_the_baseline_bits() {
+        use super::super::avx512::tests::{can_run, on_this_thread};
+        if !can_run("conformal_avx512_path_gives_the_baseline_bits") {
+            return;
+        }
+        for p in crate::sphere_disc::Projection::ALL {
+            let spec = format!("quincuncial/{}/conformal", p.name());
+            let m = parse(&spec).unwrap();
+            for degrees in [false, true] {
+                let pts = sphere_points(50_000, degrees);
+                let fwd = |a: &[f64], b: &[f64], x: &mut [f64], y: &mut [f64]| m.forward_f64(a, b, x, y, degrees).unwrap();
+                assert!(super::super::simd::avx512(), "the AVX-512 dispatch is off");
+                let (fast, base) = (on_this_thread(&pts, false, fwd), on_this_thread(&pts, true, fwd));
+                let first = fast.iter().zip(&base).position(|(f, b)| f != b);
+                assert!(first.is_none(), "{spec} degrees={degrees}: the AVX-512 path differs from the baseline at output {first:?}");
+            }
+        }
+    }
+
     #[test]
     fn quincuncial_kernels_in_degrees() {
         for spec in ["quincuncial/harmonic-mean/elliptical", "quincuncial/stereographic/conformal", "quincuncial/mixture/squircle"] {

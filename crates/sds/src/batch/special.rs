@@ -316,13 +316,13 @@ pub(super) mod tests {
 /// The squircle and elliptical kernels (the branch-free pass and its exact second pass) against
 /// the generic code on the platform libm, and the AVX2 copies of the loops against the baseline.
 #[cfg(test)]
-mod disc_kernel_tests {
+pub(super) mod disc_kernel_tests {
     use super::tests::{disc_points, err, Lcg};
     use crate::spec::parse;
 
     /// Square points: uniform, the border, axes, diagonals, next to the corners, tiny, signed
     /// zeros, and a few outside or not numbers.
-    fn square_points(n: usize) -> Vec<(f64, f64)> {
+    pub(in crate::batch) fn square_points(n: usize) -> Vec<(f64, f64)> {
         let mut g = Lcg(97);
         let mut pts: Vec<(f64, f64)> = (0..n).map(|_| (2.0 * g.unit() - 1.0, 2.0 * g.unit() - 1.0)).collect();
         for i in 0..2000 {
@@ -337,7 +337,7 @@ mod disc_kernel_tests {
     }
 
     /// Disc points: [`disc_points`], plus the rim next to the corners, tiny and outside.
-    fn disc_points_all(n: usize) -> Vec<(f64, f64)> {
+    pub(in crate::batch) fn disc_points_all(n: usize) -> Vec<(f64, f64)> {
         let mut v = disc_points(n);
         let mut g = Lcg(5);
         for _ in 0..20_000 {
@@ -430,30 +430,35 @@ mod disc_kernel_tests {
         let square = square_points(200_000);
         let (da, db): (Vec<f64>, Vec<f64>) = disc.iter().copied().unzip();
         let (sa, sb): (Vec<f64>, Vec<f64>) = square.iter().copied().unzip();
+        // On this thread, in calls below the parallel threshold, with the thread's baseline switch
+        // (not the process-wide simd::set_enabled, which would turn the SIMD copies off under
+        // the AVX-512 tests running beside this one).
         let run = |spec: &str, simd: bool| {
-            crate::batch::simd::set_enabled(simd);
+            crate::batch::simd::BASELINE.with(|b| b.set(!simd));
             let m = parse(spec).unwrap();
             let mut out = Vec::new();
             for (a, b, fwd) in [(&da, &db, true), (&sa, &sb, false)] {
-                let (mut x, mut y) = (vec![0.0; a.len()], vec![0.0; a.len()]);
-                let (a32, b32): (Vec<f32>, Vec<f32>) = (a.iter().map(|&t| t as f32).collect(), b.iter().map(|&t| t as f32).collect());
-                let (mut x32, mut y32) = (vec![0f32; a.len()], vec![0f32; a.len()]);
-                if fwd {
-                    m.forward_f64(a, b, &mut x, &mut y, false).unwrap();
-                    m.forward_f32(&a32, &b32, &mut x32, &mut y32, false).unwrap();
-                } else {
-                    m.inverse_f64(a, b, &mut x, &mut y, false).unwrap();
-                    m.inverse_f32(&a32, &b32, &mut x32, &mut y32, false).unwrap();
+                for (a, b) in a.chunks(10_007).zip(b.chunks(10_007)) {
+                    let (mut x, mut y) = (vec![0.0; a.len()], vec![0.0; a.len()]);
+                    let (a32, b32): (Vec<f32>, Vec<f32>) = (a.iter().map(|&t| t as f32).collect(), b.iter().map(|&t| t as f32).collect());
+                    let (mut x32, mut y32) = (vec![0f32; a.len()], vec![0f32; a.len()]);
+                    if fwd {
+                        m.forward_f64(a, b, &mut x, &mut y, false).unwrap();
+                        m.forward_f32(&a32, &b32, &mut x32, &mut y32, false).unwrap();
+                    } else {
+                        m.inverse_f64(a, b, &mut x, &mut y, false).unwrap();
+                        m.inverse_f32(&a32, &b32, &mut x32, &mut y32, false).unwrap();
+                    }
+                    out.extend(x.iter().chain(&y).map(|t| t.to_bits()));
+                    out.extend(x32.iter().chain(&y32).map(|t| t.to_bits() as u64));
                 }
-                out.extend(x.iter().chain(&y).map(|t| t.to_bits()));
-                out.extend(x32.iter().chain(&y32).map(|t| t.to_bits() as u64));
             }
+            crate::batch::simd::BASELINE.with(|b| b.set(false));
             out
         };
         for spec in ["disc/squircle", "disc/elliptical", "disc/shirley", "disc/conformal"] {
             let (fast, base) = (run(spec, true), run(spec, false));
-            crate::batch::simd::set_enabled(true);
-            assert!(fast == base, "{spec}: the AVX2 copy differs from the baseline");
+            assert!(fast == base, "{spec}: the AVX2 copy (or AVX-512 kernel) differs from the baseline");
         }
     }
 }
