@@ -20,7 +20,7 @@ use std::sync::OnceLock;
 
 use sds::domain::{in_disc, in_square};
 use sds::layout::aspect::Aspect;
-use sds::{Domain, Layout, Mapping, Method, Projection};
+use sds::{Domain, Layout, Mapping};
 
 /// Options beyond the defaults: the catalogue's list (also that of the property tests and the
 /// Python tests).
@@ -31,7 +31,6 @@ pub struct Case {
     pub spec: String,
     pub m: Mapping,
     centre: [f64; 3],
-    method: Option<Method>,
 }
 
 /// Every canonical spec and the option variants, parsed once.
@@ -49,11 +48,7 @@ pub fn cases() -> &'static [Case] {
                     Aspect::South => [0.0, 0.0, -1.0],
                     Aspect::Oblique(r) => unit(r.lon0_deg.to_radians(), r.lat0_deg.to_radians()),
                 };
-                let method = match m.layout {
-                    Layout::DiscSquare(me) | Layout::Quincuncial(_, me) => Some(me),
-                    Layout::Hemisphere(_, me) | Layout::Sphere(_, me) => me,
-                };
-                Case { spec: s.to_string(), m, centre, method }
+                Case { spec: s.to_string(), m, centre }
             })
             .collect()
     })
@@ -74,10 +69,6 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 impl Case {
-    fn quincuncial(&self) -> bool {
-        matches!(self.m.layout, Layout::Quincuncial(..))
-    }
-
     /// Is a sphere point in the domain? None: within `band` of an oblique hemisphere's rim.
     fn sphere_member(&self, lon: f64, lat: f64, band: f64) -> Option<bool> {
         if !(lon.is_finite() && lat.abs() <= FRAC_PI_2) {
