@@ -391,13 +391,11 @@ const RIM_STEP: f64 = 1e-15;
 /// The opposite pole of sphere/PROJECTION[/METHOD], approached along meridian `lon`: its rim
 /// point is (sin lon, -cos lon), the rim tangent (cos lon, sin lon).
 fn far_pole(proj: Projection, method: Option<Method>, lon: f64) -> Jac {
-    // r'(pi): Lambert sin(theta/2) -> 0, harmonic mean tan(theta/4) -> 1/2, equidistant 1/pi.
-    let dr = match proj {
-        Projection::Lambert => 0.0,
-        Projection::HarmonicMean => 0.5,
-        Projection::Equidistant => 1.0 / PI,
-        Projection::Stereographic | Projection::Mixture { .. } => return Jac::Nan,
-    };
+    // r'(pi), the projection row's (NaN for a hemisphere-only projection)
+    let dr = proj.row().far_pole_slope;
+    if dr.is_nan() {
+        return Jac::Nan;
+    }
     let (s, c) = lon.sin_cos();
     if let Some(m) = method {
         if near_corner(m, s, -c) {

@@ -64,6 +64,9 @@ pub struct ProjectionRow {
     /// to the rim is ill-conditioned (a disc point one ulp from the rim stands for a band about
     /// 3e-8 rad wide).
     pub flat_at_far_pole: bool,
+    /// Whole sphere: the slope r'(pi) of the disc radius at the opposite pole (the Tissot analysis
+    /// there); NaN for a hemisphere-only projection.
+    pub far_pole_slope: f64,
     /// The disc -> square method the paper's Table 3 pairs it with in the quincuncial layout.
     pub table3_method: Method,
     pub parameter: Option<Parameter>,
@@ -86,6 +89,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: true,
         hemisphere_scale: SQRT_2,
         flat_at_far_pole: true,
+        far_pole_slope: 0.0, // d/dθ sin(θ/2) = cos(π/2)/2
         table3_method: Method::Shirley,
         parameter: None,
     },
@@ -100,6 +104,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: false,
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
+        far_pole_slope: f64::NAN,
         table3_method: Method::Conformal,
         parameter: None,
     },
@@ -114,6 +119,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: true,
         hemisphere_scale: 1.0 + SQRT_2, // = 1/(sqrt2 - 1)
         flat_at_far_pole: false,
+        far_pole_slope: 0.5, // d/dθ tan(θ/4) = 1/(4 cos²(π/4))
         table3_method: Method::Elliptical,
         parameter: None,
     },
@@ -128,6 +134,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: false,
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
+        far_pole_slope: f64::NAN,
         table3_method: Method::Squircle,
         parameter: Some(Parameter { name: "beta", default: DEFAULT_BETA, min: 0.0, max: 1.0 }),
     },
@@ -142,6 +149,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: true,
         hemisphere_scale: 2.0,
         flat_at_far_pole: false,
+        far_pole_slope: 1.0 / PI, // d/dθ θ/π
         table3_method: Method::Elliptical,
         parameter: None,
     },
@@ -323,9 +331,24 @@ mod tests {
     #[test]
     fn rows_are_found_by_their_projection_and_name() {
         for r in PROJECTIONS {
-            assert_eq!(r.projection.row(), &r);
+            assert_eq!(r.projection.row().name, r.name);
             assert_eq!(Projection::from_name(r.name), Some(r.projection));
             assert_eq!(r.parameter.is_some(), r.projection.parameter().is_some(), "{}", r.name);
+        }
+    }
+
+    #[test]
+    fn far_pole_facts_match_the_whole_sphere_radius() {
+        for r in PROJECTIONS {
+            assert_eq!(r.whole_sphere, !r.far_pole_slope.is_nan(), "{}", r.name);
+            if !r.whole_sphere {
+                continue;
+            }
+            assert_eq!(r.flat_at_far_pole, r.far_pole_slope == 0.0, "{}", r.name);
+            // a one-sided difference quotient of the radius at the far pole
+            let h = 1e-6;
+            let slope = (r.projection.sphere_radius(PI) - r.projection.sphere_radius(PI - h)) / h;
+            assert!((slope - r.far_pole_slope).abs() < 1e-5, "{}: r'(pi) {slope} vs {}", r.name, r.far_pole_slope);
         }
     }
 }
