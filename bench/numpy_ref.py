@@ -5,7 +5,7 @@ formulas themselves need (the squircle and elliptical inverses use the rationali
 core does, so that both compute the same thing). bench.py checks each against sds and prints the
 largest difference.
 
-Conventions as DESIGN.md: disc polar angle phi = lon - pi/2, (u, v) = r (sin lon, -cos lon);
+Conventions as docs/conventions.md (section 3): disc polar angle phi = lon - pi/2, (u, v) = r (sin lon, -cos lon);
 quincuncial: project each hemisphere with lon + pi/4, rotate the square by -45 degrees, fold the
 south. Conformal needs elliptic functions that numpy does not have: not implemented here.
 """

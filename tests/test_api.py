@@ -1,4 +1,4 @@
-"""The Python API's contract (DESIGN.md): shapes, dtypes, out=, degrees, vectors, errors."""
+"""The Python API's contract (docs/conventions.md, section 10): shapes, dtypes, out=, degrees, vectors, errors."""
 import threading
 
 import numpy as np

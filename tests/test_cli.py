@@ -1,6 +1,6 @@
 """End-to-end tests of the ``sds`` command line, run as a subprocess of the installed CLI.
 
-Expected values come in closed form from the paper's formulas with DESIGN.md's conventions:
+Expected values come in closed form from the paper's formulas with the conventions of docs/conventions.md:
 north pole at the disc centre, disc polar angle phi = lon - 90 deg, so a point at radius r lands at
 u = r sin(lon), v = -r cos(lon); on the hemisphere Lambert's r = sqrt(2) sin(theta/2),
 stereographic r = tan(theta/2), equidistant r = theta / (pi/2), theta the colatitude.

@@ -1,6 +1,6 @@
 """Python API robustness (issue 6, part 5): shapes, dtypes, memory layouts, sizes, threads.
 
-The contract (DESIGN.md, docs/errors.md): inputs of any shape broadcast together; real inputs
+The contract (docs/conventions.md, docs/errors.md): inputs of any shape broadcast together; real inputs
 (bool, integers, floats of any width, objects holding numbers) are converted, float32 (and
 float16) computed as float32, everything else as float64; complex, text, dates and
 structured dtypes are refused; every refusal is a ValueError whose message names the function

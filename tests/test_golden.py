@@ -232,14 +232,14 @@ def test_golden(block):
         problems.append(report(block, 'wrong values', bad, a, b, g1, g2, err, tol, expected))
 
     if block.kind == 'pole':
-        # DESIGN.md: at a pole the returned longitude is 0
+        # docs/conventions.md, section 3: at a pole the returned longitude is 0
         bad = np.flatnonzero(g1 != 0)
         if len(bad):
             problems.append(report(block, 'longitude at a pole is not 0', bad, a, b, g1, g2,
                                    expected=expected))
 
     if block.kind == 'signed-zero':
-        # DESIGN.md: ties use values, not sign bits (-0 == +0): -0.0 must give what +0.0 gives.
+        # docs/conventions.md, section 4: ties use values, not sign bits (-0 == +0): -0.0 must give what +0.0 gives.
         # Compared coordinate by coordinate (a longitude of -pi for +pi is a different answer
         # even though it is the same point), to the block's tolerance (the two may take
         # different roundings, but not different branches)
@@ -264,7 +264,7 @@ CONTRACT_BLOCKS = [b for b in BLOCKS if b.dtype == 'f64' and b.kind not in ('out
 
 @pytest.mark.parametrize('block', CONTRACT_BLOCKS, ids=[b.id for b in CONTRACT_BLOCKS])
 def test_outputs_stay_in_domain(block):
-    """DESIGN.md: outputs never leave the closed target domain, so every output maps back."""
+    """docs/conventions.md, section 8: outputs never leave the closed target domain, so every output maps back."""
     a = np.array([p[0] for p in block.inputs])
     b = np.array([p[1] for p in block.inputs])
     g1, g2 = call(block, a, b)

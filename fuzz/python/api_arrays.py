@@ -8,7 +8,7 @@ objects (numbers, None, strings, huge ints), complex, text, dates, structured dt
 0-d to 3-d, zero-length, broadcasting and not; memory layouts C, F, reversed, strided, byte-swapped,
 misaligned, read-only, zero-stride broadcast views; ``out=`` right and wrong; degrees on and off.
 
-The checks (DESIGN.md "Python API", docs/errors.md "Error model"):
+The checks (docs/conventions.md section 10 "The numpy API", docs/errors.md "Error model"):
 - no exception other than ValueError, and its message starts with the function's name
   ("Mapping.forward: ", "sds.tissot: ", "reproject"); no warning of any kind (numpy's
   ComplexWarning or RuntimeWarning included);

@@ -9,7 +9,7 @@ bytecode.
 
 Each input is: 1 byte picking the mode (spec, direction, --xyz), 1 byte picking the block size
 (cli.CHUNK_BYTES) and 1 the read size of the fake stdin (so lines cross block boundaries), then the
-stream. The checks (DESIGN.md "CLI", docs/errors.md) against an independent oracle written here
+stream. The checks (docs/conventions.md section 9, docs/errors.md) against an independent oracle written here
 line by line (its own tokenizer, no regex, float() per token, the API on one point at a time,
 Python's %.17g):
 

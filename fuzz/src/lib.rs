@@ -1,4 +1,4 @@
-//! The contract the fuzz targets check (DESIGN.md, "Conventions"), in one place.
+//! The contract the fuzz targets check (docs/conventions.md), in one place.
 //!
 //! Every check panics with the whole chain `p -> q -> p'` on a violation, which libFuzzer
 //! reports as a crash and saves under fuzz/artifacts/TARGET/.

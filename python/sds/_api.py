@@ -1,6 +1,6 @@
 """The numpy API: shapes, dtypes, broadcasting and ``out=`` around the Rust kernels.
 
-Conventions (DESIGN.md): sphere points are (lon, lat) in radians unless ``degrees=True``; disc
+Conventions (docs/conventions.md): sphere points are (lon, lat) in radians unless ``degrees=True``; disc
 points (u, v); square points (x, y). Points outside the domain give NaN, never an exception.
 float32 in gives float32 out; other real inputs are computed in float64.
 """

@@ -31,7 +31,7 @@ class _Mapping:
         """Tissot's indicatrix of n points into ``out`` (length 9 n, row-major, columns TISSOT_NAMES)."""
     @property
     def area_ratio(self) -> float:
-        """R of D_A = a b / R: the target's area over the source's (DESIGN.md)."""
+        """R of D_A = a b / R: the target's area over the source's (docs/conventions.md, section 6)."""
 
 def list_mappings() -> list[str]: ...
 def _catalogue() -> dict[str, list[typing.Any]]:

@@ -11,7 +11,7 @@ with ``@command(NAME, summary=..., description=..., examples=[...], arguments=[A
 A command that reads points the way ``sds forward`` does (``sds analyze --points``) builds a
 ``compute`` function over column arrays and hands it to ``filter_points``.
 
-Stream format (binding, from DESIGN.md "CLI"):
+Stream format (binding, from docs/conventions.md section 9):
 - input: one point a line; the first two numbers (three with ``--xyz`` on the sphere side) are
   separated by a run of spaces/tabs or by one comma (with optional spaces around it);
 - lines that are blank or whose first non-blank character is ``#`` are copied to the output (trailing

@@ -13,7 +13,7 @@ import sys
 
 from .cli import SPHERE_SIDES, EXIT_OK, Arg, UsageError, _binary, _mapping, command, filter_points
 
-# The --points columns after a b D_A D_I (DESIGN.md: "further columns after them").
+# The --points columns after a b D_A D_I (docs/conventions.md section 9: further columns after them).
 POINT_COLUMNS = ("a", "b", "D_A", "D_I", "h", "k", "theta_prime_deg", "s", "omega_deg")
 
 

@@ -6,7 +6,7 @@ index.html. Every mapping goes through the library (:class:`sds.Mapping`, :func:
 :func:`sds.tissot`, :func:`sds.reproject`); nothing here re-implements a mapping. The globe view
 of Figure 1 is an orthographic *view* of the sphere (a picture, not one of the paper's mappings).
 
-Orientation (DESIGN.md): the north pole is at the centre of the disc and of the quincuncial
+Orientation (docs/conventions.md, section 3): the north pole is at the centre of the disc and of the quincuncial
 square, longitude 0 points down, 90 E to the right; image row 0 is the top of the map (y = +1).
 """
 
@@ -446,7 +446,7 @@ def make_table1(ctx: Context) -> Table:
         "isotropy distortion D_I over the square (colour maps of Figure 6; white is 1). Radial stretching and "
         "Shirley's map keep D_A bounded (Shirley's is equal-area: white), squircle, elliptical and conformal let it "
         "grow without bound in the corners; the conformal map has D_I = 1 everywhere. Radial stretching follows "
-        "the corrected formulas (DESIGN.md: the printed signs in quadrants II and IV are wrong).",
+        "the corrected formulas (docs/mappings.md: the printed signs in quadrants II and IV are wrong).",
         [METHOD_NAMES[M] for M in METHODS],
         [("Test shape", shape_row), ("D_A", da_row), ("D_I", di_row)],
         html=f'<p class="note">The test shape on the disc, before mapping:</p><img class="small" src="t1-disc-shape.svg" width="150" alt="test shape on the disc">',
@@ -538,7 +538,7 @@ def _tint(img: np.ndarray, q: np.ndarray, strength: float = 0.45) -> np.ndarray:
 
 def _rotated_quadrant(sx: np.ndarray, sy: np.ndarray) -> np.ndarray:
     """The quadrant (0..3 for I..IV) of a square point after the layout's rotation by -45 degrees,
-    (x, y) = ((sx + sy)/2, (sy - sx)/2), with DESIGN.md's ties (to the non-negative side)."""
+    (x, y) = ((sx + sy)/2, (sy - sx)/2), with the ties of docs/conventions.md, section 4 (to the non-negative side)."""
     x, y = 0.5 * (sx + sy), 0.5 * (sy - sx)
     return np.where(x >= 0, np.where(y >= 0, 0, 3), np.where(y >= 0, 1, 2))
 
@@ -547,7 +547,7 @@ def make_figure4(ctx: Context) -> Figure:
     """The arrangement of two squares (north R1, south R2) into the quincuncial square.
 
     R1 and R2 are the squares the layout starts from: each hemisphere projected with lon + 45
-    degrees (DESIGN.md) and mapped to the square. For R1 that is the spec ``hemisphere/P/M,lon0=-45``;
+    degrees (docs/conventions.md, section 4) and mapped to the square. For R1 that is the spec ``hemisphere/P/M,lon0=-45``;
     the mirrored south view (center=south) takes no lon0, so R2 is ``hemisphere/P/M,center=south``
     drawn from the Blue Marble turned by 45 degrees of longitude. R2's quadrants (after the
     rotation: the four triangles between its diagonals) are tinted; the arrangement is tinted by

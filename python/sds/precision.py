@@ -15,7 +15,7 @@ hemisphere or the disc):
 
 Distances: on the sphere the great-circle angle (radians on the unit sphere, by the haversine
 formula, exact for tiny distances, longitude-blind at the poles); on the disc the Euclidean
-distance. ``*_m`` values are on a sphere or disc of radius 6,371,000 m (DESIGN.md).
+distance. ``*_m`` values are on a sphere or disc of radius 6,371,000 m (docs/conventions.md, section 7).
 
 A point whose round trip gives NaN counts as an infinite error (never silently dropped).
 Everything is vectorised: three or two batch calls of the Rust kernels per start domain.

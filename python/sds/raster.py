@@ -10,7 +10,7 @@ read and write image files.
 >>> back.shape
 (256, 512, 3)
 
-Conventions (DESIGN.md, docs/reproject.md):
+Conventions (docs/conventions.md, docs/reproject.md):
 
 - ``"equirect"``: longitude -180..180 from left to right, latitude 90 at the top; 2:1 for square
   pixels. A map image fills the array: row 0 is map y = +1, column 0 is x = -1, pixel centres at

@@ -297,7 +297,7 @@ def _write_index(out: Path, blocks: List[str], toc: List[tuple], elapsed: float,
 {"".join(blocks)}
 </main>
 <footer>
-<p>Conventions (DESIGN.md): north pole at the centre of the disc and of the quincuncial square, longitude 0 pointing down,
+<p>Conventions (docs/conventions.md): north pole at the centre of the disc and of the quincuncial square, longitude 0 pointing down,
 90\u00b0 E to the right; the south pole at the four corners (quincuncial) or spread over the border (pole-at-border).
 D_A = ab/R with R the ratio of target to source area; D_I = a/b.</p>
 <p>Data: Natural Earth 4.1.0 (public domain) via the npm package world-atlas 2.0.2; NASA Blue Marble Next Generation

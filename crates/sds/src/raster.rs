@@ -216,7 +216,7 @@ impl Frame {
 /// rotated by 180 degrees when i + j is odd. So the upper-left and lower-right quarters of the
 /// 2 x 2 tiling [-1, 3] x [-3, 1] are the original map, the other two rotated by 180 degrees.
 ///
-/// Derivation from the fold (DESIGN.md): the square's edge x = 1 holds, for y >= 0, the southern
+/// Derivation from the fold (docs/conventions.md, section 4): the square's edge x = 1 holds, for y >= 0, the southern
 /// diamond's points (1 - y, 0) (quadrant I's fold) and for y < 0 the points (1 + y, 0) (quadrant
 /// IV's). Leaving the square at (1 + d, y), y > 0, quadrant I's fold continued gives the southern
 /// diamond point (1 - y, -d), which lies in quadrant IV and folds to (1 - d, -y): the half turn

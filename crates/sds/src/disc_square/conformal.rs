@@ -45,7 +45,7 @@
 //! **Why not the paper's disc -> square formula.** Its `acos((2A - T)/U)` and `acos(U/(2A + T))`
 //! take acos of arguments next to 1, where acos has an infinite derivative, and `B = u'^2 - v'^2`
 //! and `T` are differences of nearly equal terms next to the diagonals: digits go, half of them
-//! next to a corner (DESIGN.md: the published code is off by about 0.4 m on a disc of Earth's
+//! next to a corner (docs/mappings.md: the published code is off by about 0.4 m on a disc of Earth's
 //! radius). Measured on our golden points, in f64 with our own accurate F
 //! (`the_papers_acos_formula_loses_digits`): 2.5e-13 at 1e-3 or more from a corner and 3.4e-5
 //! (200 m on Earth) nearer, against 4.4e-16 for the form used here.
