@@ -1,6 +1,6 @@
 """The numpy API: shapes, dtypes, broadcasting and ``out=`` around the Rust kernels.
 
-Conventions (DESIGN.md): sphere points are (lon, lat) in radians unless ``degrees=True``; disc
+Conventions (docs/conventions.md): sphere points are (lon, lat) in radians unless ``degrees=True``; disc
 points (u, v); square points (x, y). Points outside the domain give NaN, never an exception.
 float32 in gives float32 out; other real inputs are computed in float64.
 """
@@ -189,6 +189,18 @@ class Mapping:
     def codomain(self) -> str:
         """Where forward ends (the map): 'disc' or 'square'."""
         return self._m.codomain
+
+    @property
+    def parts(self) -> tuple:
+        """``(family, projection, method)``: the names of the catalogue rows it is made of
+        (``None`` for a part it has not), e.g. ``('quincuncial', 'lambert', 'shirley')``."""
+        return self._m.parts
+
+    @property
+    def singular_points(self) -> list:
+        """The points of the map where it is singular: the square-root corners of a method with
+        ``singular_corners`` (its catalogue row), wherever the layout puts them; ``[]`` if none."""
+        return self._m.singular_points
 
     def describe(self) -> str:
         """A one-line description."""

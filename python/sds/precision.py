@@ -15,7 +15,7 @@ hemisphere or the disc):
 
 Distances: on the sphere the great-circle angle (radians on the unit sphere, by the haversine
 formula, exact for tiny distances, longitude-blind at the poles); on the disc the Euclidean
-distance. ``*_m`` values are on a sphere or disc of radius 6,371,000 m (DESIGN.md).
+distance. ``*_m`` values are on a sphere or disc of radius 6,371,000 m (docs/conventions.md, section 7).
 
 A point whose round trip gives NaN counts as an infinite error (never silently dropped).
 Everything is vectorised: three or two batch calls of the Rust kernels per start domain.
@@ -30,6 +30,7 @@ from typing import Dict, List, Optional, Union
 import numpy as np
 
 from ._api import Mapping, _mapping, list_mappings
+from ._catalogue import catalogue
 from .analysis import beta_sweep  # noqa: F401  (the mixture's beta sweep lives in sds.analysis)
 
 __all__ = ["EARTH_RADIUS_M", "FLOOR_M", "StartResult", "Precision", "precision", "precision_all",
@@ -343,7 +344,9 @@ def _round_trip(m: Mapping, kind: str, start: str, a, b, keep_errors: bool) -> S
 
 
 def _f64_limited(m: Mapping) -> bool:
-    return m.spec.split(",")[0].split("/")[:2] == ["sphere", "lambert"]
+    """A whole-sphere projection whose rim (the opposite pole) is flat: r'(pi) = 0 (the catalogue)."""
+    family, projection, _ = m.parts
+    return family == "sphere" and projection is not None and catalogue().projection(projection).flat_at_far_pole
 
 
 def _from_opposite_pole(m: Mapping, lon, lat) -> np.ndarray:

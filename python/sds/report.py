@@ -27,21 +27,23 @@ from .precision import EARTH_RADIUS_M, precision
 
 __all__ = ["build_paper", "STAT_SPECS", "PRECISION_SPECS"]
 
-# The mappings of the statistics table (every one that appears in a figure or table).
+# The mappings of the statistics table (every one that appears in a figure or table), from the
+# catalogue's rows and the figures' specs.
+_EA, _EA_METHOD = F.EQUAL_AREA_PAIR
 STAT_SPECS = (
     [f"disc/{m}" for m in F.METHODS]
     + [f"hemisphere/{p}" for p in F.PROJECTIONS]
     + [f"sphere/{p}" for p in F.PROJECTIONS if p in F.WHOLE_SPHERE]
     + [f"quincuncial/{p}/{m}" for p, m in F.QUINCUNCIAL]
-    + ["sphere/equidistant/squircle", "hemisphere/lambert/shirley"]
+    + [F.FIGURE2, f"hemisphere/{_EA}/{_EA_METHOD}"]
 )
 # The mappings of the precision table (section 5.2: disc/square, and sphere/square).
 PRECISION_SPECS = (
     [f"disc/{m}" for m in F.METHODS]
     + [f"hemisphere/{p}" for p in F.PROJECTIONS]
     + [f"quincuncial/{p}/{m}" for p, m in F.QUINCUNCIAL]
-    + [f"quincuncial/lambert/{m}" for m in F.METHODS if m != "shirley"]
-    + ["sphere/equidistant/squircle", "sphere/lambert", "sphere/lambert/shirley"]
+    + [f"quincuncial/{_EA}/{m}" for m in F.METHODS if m != _EA_METHOD]
+    + [F.FIGURE2, f"sphere/{_EA}", f"sphere/{_EA}/{_EA_METHOD}"]
 )
 
 
@@ -232,7 +234,7 @@ def _write_index(out: Path, blocks: List[str], toc: List[tuple], elapsed: float,
 {"".join(blocks)}
 </main>
 <footer>
-<p>Conventions (DESIGN.md): north pole at the centre of the disc and of the quincuncial square, longitude 0 pointing down,
+<p>Conventions (docs/conventions.md): north pole at the centre of the disc and of the quincuncial square, longitude 0 pointing down,
 90\u00b0 E to the right; the south pole at the four corners (quincuncial) or spread over the border (pole-at-border).
 D_A = ab/R with R the ratio of target to source area; D_I = a/b.</p>
 <p>Data: Natural Earth 4.1.0 (public domain) via the npm package world-atlas 2.0.2; NASA Blue Marble Next Generation

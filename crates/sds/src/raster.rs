@@ -165,23 +165,12 @@ impl Space {
     }
 
     /// The map x coordinates where the row at map y crosses a line on which the chain's
-    /// derivatives jump (a kink): the quincuncial equator |x| + |y| = 1 and the axes (the
-    /// images of a hemisphere square's diagonals), a square's diagonals |x| = |y| (the
-    /// disc-square methods' seams). Interpolation never spans them. Returns how many of `out`.
+    /// derivatives jump (a kink), as the catalogue has them ([`Mapping::kinks_on_row`]: the
+    /// quincuncial equator, a piecewise method's diagonals). Interpolation never spans them.
+    /// Returns how many of `out`.
     fn kinks_on_row(&self, y: f64, out: &mut [f64; 3]) -> usize {
         match self {
-            Space::Map(m) => match m.layout {
-                Layout::Quincuncial(..) => {
-                    let e = 1.0 - y.abs();
-                    *out = [-e, 0.0, e];
-                    3
-                }
-                Layout::DiscSquare(_) | Layout::Hemisphere(_, Some(_)) | Layout::Sphere(_, Some(_)) => {
-                    *out = [-y.abs(), y.abs(), y.abs()];
-                    2
-                }
-                _ => 0,
-            },
+            Space::Map(m) => m.kinks_on_row(y, out),
             _ => 0,
         }
     }
@@ -227,7 +216,7 @@ impl Frame {
 /// rotated by 180 degrees when i + j is odd. So the upper-left and lower-right quarters of the
 /// 2 x 2 tiling [-1, 3] x [-3, 1] are the original map, the other two rotated by 180 degrees.
 ///
-/// Derivation from the fold (DESIGN.md): the square's edge x = 1 holds, for y >= 0, the southern
+/// Derivation from the fold (docs/conventions.md, section 4): the square's edge x = 1 holds, for y >= 0, the southern
 /// diamond's points (1 - y, 0) (quadrant I's fold) and for y < 0 the points (1 + y, 0) (quadrant
 /// IV's). Leaving the square at (1 + d, y), y > 0, quadrant I's fold continued gives the southern
 /// diamond point (1 - y, -d), which lies in quadrant IV and folds to (1 - d, -y): the half turn
