@@ -39,7 +39,11 @@ def lines(domain, dtype, degrees):
 
 
 def same(p, q):
-    return all((a == b) or (np.isnan(a) and np.isnan(b)) for a, b in zip(p, q))
+    """Equal, both NaN, or within 4 ulp of 1: the slice kernels send the point outside to the
+    generic code and may run the boundary point itself through their fastmath functions (within a
+    few ulp of the libm's, crates/sds/tests/slack.rs)."""
+    return all((a == b) or (np.isnan(a) and np.isnan(b)) or abs(a - b) <= 4 * 2.0 ** -52 * max(1.0, abs(a))
+               for a, b in zip(p, q))
 
 
 @pytest.mark.parametrize('dtype', [np.float64, np.float32])
@@ -67,8 +71,9 @@ def test_the_4_ulp_line(spec, dtype):
 
 
 def test_the_issues_disc_point():
-    """cos and sin of 45 degrees: u*u + v*v rounds to 1 + 2^-52; the point of the rim next to it."""
-    c, s = math.cos(math.radians(45)), math.sin(math.radians(45))
+    """The issue's (sqrt(0.5), -sqrt(0.5)) = (0.7071067811865476, -0.7071067811865476), the f64 value
+    of cos 45 degrees twice: u*u + v*v rounds to 1 + 2^-52; the point of the rim next to it."""
+    c = s = math.sqrt(0.5)
     assert c * c + s * s > 1
     for method in ('stretch', 'shirley', 'squircle', 'elliptical', 'conformal'):
         x, y = sds.Mapping('disc/' + method).forward(np.array([c]), np.array([-s]))

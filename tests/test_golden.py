@@ -215,7 +215,12 @@ def test_golden(block):
         near, (s1, s2) = slack_points(input_kind(block), a, b, block.dtype == 'f32')
         if near.any():
             h1, h2 = call(block, s1[near].astype(dtype), s2[near].astype(dtype))
-            same = ((g1[near] == h1) | np.isnan(g1[near]) & np.isnan(h1)) & ((g2[near] == h2) | np.isnan(g2[near]) & np.isnan(h2))
+            # equal, both NaN, or within 4 ulp of 1 (f32: 1e-6), the kernels' fastmath against
+            # the generic code that takes the point outside
+            tol = 1e-6 if block.dtype == 'f32' else 4 * 2.0 ** -52
+            with np.errstate(invalid='ignore'):
+                same = ((np.abs(g1[near] - h1) <= tol * np.maximum(1, np.abs(h1))) | np.isnan(g1[near]) & np.isnan(h1)) \
+                    & ((np.abs(g2[near] - h2) <= tol * np.maximum(1, np.abs(h2))) | np.isnan(g2[near]) & np.isnan(h2))
             bad = np.flatnonzero(near)[~same]
             if len(bad):
                 problems.append(report(block, 'expected the boundary point\'s image (4-ulp rule)', bad, a, b, g1, g2))
