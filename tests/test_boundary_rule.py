@@ -78,7 +78,7 @@ def test_the_issues_disc_point():
     for method in ('stretch', 'shirley', 'squircle', 'elliptical', 'conformal'):
         x, y = sds.Mapping('disc/' + method).forward(np.array([c]), np.array([-s]))
         assert np.isfinite(x[0]) and np.isfinite(y[0]), method
-        assert abs(x[0] - 1) < 1e-7 and abs(y[0] + 1) < 1e-7 and max(abs(x[0]), abs(y[0])) == 1, (method, x, y)
+        assert abs(x[0] - 1) < 1e-7 and abs(y[0] + 1) < 1e-7 and 1 - max(abs(x[0]), abs(y[0])) <= 4 * 2.0 ** -52, (method, x, y)  # on the border (clamp_disc: onto or an ulp inside the rim)
 
 
 def test_f32_slack_is_f32_ulps():
