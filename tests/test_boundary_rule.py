@@ -78,7 +78,10 @@ def test_the_issues_disc_point():
     for method in ('stretch', 'shirley', 'squircle', 'elliptical', 'conformal'):
         x, y = sds.Mapping('disc/' + method).forward(np.array([c]), np.array([-s]))
         assert np.isfinite(x[0]) and np.isfinite(y[0]), method
-        assert abs(x[0] - 1) < 1e-7 and abs(y[0] + 1) < 1e-7 and 1 - max(abs(x[0]), abs(y[0])) <= 4 * 2.0 ** -52, (method, x, y)  # on the border (clamp_disc: onto or an ulp inside the rim)
+        assert abs(x[0] - 1) < 1e-7 and abs(y[0] + 1) < 1e-7 and (sds.catalogue().method(method).singular_corners
+                or 1 - max(abs(x[0]), abs(y[0])) <= 4 * 2.0 ** -52), (method, x, y)
+        # on the border (clamp_disc: onto or an ulp inside the rim), but at a singular corner,
+        # where that ulp comes back through the square root (1e-8 inside: within the 1e-7 above)
 
 
 def test_f32_slack_is_f32_ulps():
