@@ -75,7 +75,7 @@ def test_the_issues_disc_point():
     of cos 45 degrees twice: u*u + v*v rounds to 1 + 2^-52; the point of the rim next to it."""
     c = s = math.sqrt(0.5)
     assert c * c + s * s > 1
-    for method in ('stretch', 'shirley', 'squircle', 'elliptical', 'conformal'):
+    for method in [m.name for m in sds.catalogue().methods]:
         x, y = sds.Mapping('disc/' + method).forward(np.array([c]), np.array([-s]))
         assert np.isfinite(x[0]) and np.isfinite(y[0]), method
         assert abs(x[0] - 1) < 1e-7 and abs(y[0] + 1) < 1e-7 and (sds.catalogue().method(method).singular_corners
