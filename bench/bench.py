@@ -151,7 +151,7 @@ def run_paper(path) -> dict:
 
 
 def run_rust(specs, quick: bool, extra=()) -> list[dict]:
-    args = ["cargo", "bench", "--quiet", "-p", "sds", "--bench", "kernels", "--"]
+    args = ["cargo", "bench", "--quiet", "-p", "sphere-disc-square", "--bench", "kernels", "--"]
     args += ["--samples", "5" if quick else "9", "--min-ms", "20" if quick else "60", *extra, *specs]
     out = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
     if out.returncode != 0:
@@ -616,7 +616,7 @@ def write_report(path: Path, data: dict):
     w("## How it is measured")
     w("")
     w("- Inputs: uniform over the domain (area-uniform on disc, square and sphere), fixed seeds.")
-    w("- Rust: crates/sds/benches/kernels.rs (`cargo bench -p sds --bench kernels -- SPEC...`), a plain harness: each "
+    w("- Rust: crates/sds/benches/kernels.rs (`cargo bench -p sphere-disc-square --bench kernels -- SPEC...`), a plain harness: each "
       "sample repeats the call until it lasts tens of ms; JSON lines on stdout.")
     w("- Python: `time.perf_counter` medians; small calls: `timeit`, best of 7 x 20000.")
     w("- pyproj: `Transformer.from_pipeline(...).transform(..., radians=True, errcheck=False)`; failures: non-finite "

@@ -99,4 +99,4 @@ fuzz-cmin: fuzz-build
 # The long property run: millions of points per mapping, direction and precision (minutes).
 properties-long:
 	PROPTEST_CASES=$(PROPTEST_LONG_CASES) SDS_SWEEP_POINTS=$(SWEEP_LONG_POINTS) \
-	  nice -n 19 cargo test -p sds --test properties --release -- --nocapture --test-threads=1
+	  nice -n 19 cargo test -p sphere-disc-square --test properties --release -- --nocapture --test-threads=1

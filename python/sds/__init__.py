@@ -25,7 +25,7 @@ from .raster import read_image, reproject, tile_quincuncial, write_image  # noqa
 
 # Loaded on first use (PEP 562): the world maps and the paper report are heavier imports that the
 # point commands and `sds reproject` do not need, and every CLI start pays for what is imported.
-_LAZY = {"draw_map": "vector", "load_world": "vector", "build_paper": "report"}
+_LAZY = {"draw_map": "vector", "load_world": "vector", "data_path": "vector", "build_paper": "report"}
 
 
 def __getattr__(name: str):
@@ -41,4 +41,20 @@ def __getattr__(name: str):
 def __dir__():
     return sorted(set(globals()) | set(_LAZY))
 
-__all__ = ["Mapping", "list_mappings", "describe", "tissot", "analyze", "Tissot", "Analysis", "__version__"]
+__all__ = [
+    "Mapping",
+    "list_mappings",
+    "describe",
+    "tissot",
+    "analyze",
+    "Tissot",
+    "Analysis",
+    "reproject",
+    "read_image",
+    "write_image",
+    "tile_quincuncial",
+    "draw_map",
+    "load_world",
+    "data_path",
+    "__version__",
+]

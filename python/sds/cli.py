@@ -178,7 +178,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         return EXIT_INTERRUPTED
     except OSError as exc:
-        _error(f"{exc.strerror or exc}.")
+        _error(_os_error_message(exc))
         return EXIT_FAILURE
     except Exception as exc:  # a bug: a sentence, not a traceback (SDS_DEBUG=1 shows it)
         if os.environ.get("SDS_DEBUG"):
@@ -188,6 +188,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             "run again with SDS_DEBUG=1 to see where it happened."
         )
         return EXIT_FAILURE
+
+
+def _os_error_message(exc: OSError) -> str:
+    """A file error as a sentence that names the file, the way Unix tools do:
+    '/x/y.jpg: No such file or directory.' (the OS error's text alone when it names no file)."""
+    what = exc.strerror or str(exc)
+    if exc.filename is None:
+        return f"{what}."
+    target = os.fsdecode(exc.filename)
+    if exc.filename2 is not None:
+        target += f" -> {os.fsdecode(exc.filename2)}"
+    return f"{target}: {what}."
 
 
 def _exit_code(code) -> int:

@@ -73,7 +73,19 @@ MAX_LEVELS = 32
 
 
 def data_path(name: str = "") -> Path:
-    """The embedded data folder (``data/`` of the source tree; ``SDS_DATA`` overrides it)."""
+    """The embedded data folder, or the file ``name`` in it (Blue Marble, Natural Earth; see
+    ``data/README.md`` in it for sources and licences).
+
+    Looked up in this order: ``SDS_DATA`` when set (a folder laid out the same way); ``sds/data/``
+    beside this module (the installed package, or ``python/sds/data/`` of a clone); ``data/`` two
+    folders above the package. The path is returned whether or not the file exists.
+
+    >>> import sds
+    >>> sds.data_path("bluemarble-4096x2048.jpg").is_file()
+    True
+    >>> sorted(p.name for p in sds.data_path("naturalearth").glob("countries-*.json"))
+    ['countries-110m.json', 'countries-50m.json']
+    """
     env = os.environ.get("SDS_DATA")
     if env:
         return Path(env) / name
@@ -81,7 +93,7 @@ def data_path(name: str = "") -> Path:
     for base in (here.parent / "data", here.parents[2] / "data"):
         if (base / "README.md").exists():
             return base / name
-    return here.parents[2] / "data" / name
+    return here.parent / "data" / name
 
 
 EMBEDDED = {

@@ -15,7 +15,7 @@
 //! fastmath.rs); the scalar API (`Mapping::forward::<f64>`) keeps the libm. The two agree to a few
 //! ulp, far inside every documented tolerance.
 //!
-//! Specialised kernels ([`run2_two_pass`]): where a mapping has a branch-free form of its main
+//! Specialised kernels (`run2_two_pass`): where a mapping has a branch-free form of its main
 //! path, the loop computes every point with selects instead of branches (so it vectorises) and
 //! flags the rare points that need more (next to a square corner, on the rim, a pole, huge or
 //! non-finite input, a rounding that left the domain); a second pass runs the generic code on

@@ -33,3 +33,9 @@ pub use mapping::{Domain, Layout, Mapping};
 pub use real::{Dual2, Real};
 pub use spec::{list_mappings, parse, SpecError};
 pub use sphere_disc::Projection;
+
+// The crate README's examples (the same Rust example as the repository README's, checked by
+// tests/test_packaging.py) run as doctests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -213,7 +213,7 @@ fn atan_unit(t: f64) -> f64 {
     }
 }
 
-/// atan(num / den) for |num| <= den, den > 0 (finite): [`atan_unit`]'s reduction with the
+/// atan(num / den) for |num| <= den, den > 0 (finite): `atan_unit`'s reduction with the
 /// quotient folded in, one division instead of two. For a = |num| > tan(pi/8) den,
 /// atan(a/den) = pi/4 + atan((a/den - 1)/(a/den + 1)) = pi/4 + atan((a - den)/(a + den)); below,
 /// atan(a/den) directly. a - den is exact for a >= den/2 (Sterbenz) and rounds once below, as
