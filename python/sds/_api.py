@@ -20,12 +20,29 @@ _PLAIN_SCALARS = (float, int)
 
 
 def list_mappings() -> list[str]:
-    """Every canonical spec string, e.g. ``'quincuncial/lambert/shirley'``."""
+    """Every canonical spec string, e.g. ``'quincuncial/lambert/shirley'``.
+
+    >>> import sds
+    >>> specs = sds.list_mappings()
+    >>> "quincuncial/lambert/shirley" in specs and "disc/shirley" in specs
+    True
+    >>> all(sds.Mapping(s).spec == s for s in specs)   # each is its own canonical form
+    True
+    """
     return _core.list_mappings()
 
 
 def describe(spec: str) -> str:
-    """A one-line description of a spec (raises ValueError for a bad spec)."""
+    """A one-line description of a spec (raises ValueError for a bad spec).
+
+    >>> import sds
+    >>> sds.describe("disc/shirley").startswith("disc <-> square: Shirley-Chiu concentric")
+    True
+    >>> sds.describe("disc/nosuch")
+    Traceback (most recent call last):
+    ...
+    ValueError: ...
+    """
     return _core_mapping(spec, "describe").describe()
 
 
@@ -153,9 +170,12 @@ def _run(kernel, inputs: tuple, n_out: int, out, where: str, names: tuple):
 class Mapping:
     """One mapping between sphere, disc and square, parsed from a spec string.
 
-    >>> m = Mapping("quincuncial/lambert/shirley")
+    >>> import sds
+    >>> m = sds.Mapping("quincuncial/lambert/shirley")
     >>> x, y = m.forward(0.3, 0.5)          # lon, lat in radians
     >>> lon, lat = m.inverse(x, y)
+    >>> round(float(lon), 12), round(float(lat), 12)
+    (0.3, 0.5)
 
     ``forward`` goes towards the map (sphere -> disc -> square), ``inverse`` back. Both take
     arrays of any shape (broadcast together, like a numpy ufunc with two inputs and two
@@ -189,7 +209,12 @@ class Mapping:
         return self._m.codomain
 
     def describe(self) -> str:
-        """A one-line description."""
+        """A one-line description (the same as ``sds.describe(spec)``).
+
+        >>> import sds
+        >>> sds.Mapping("disc/shirley").describe() == sds.describe("disc/shirley")
+        True
+        """
         return self._m.describe()
 
     def __repr__(self) -> str:
@@ -227,11 +252,32 @@ class Mapping:
         return _run(kernel, (a, b), 2, out, f"Mapping.{direction}", names)
 
     def forward(self, a, b, *, degrees: bool = False, out: Optional[Tuple[np.ndarray, np.ndarray]] = None):
-        """Map (lon, lat) [or (u, v) for disc/...] to the map; returns (x, y) or (u, v)."""
+        """Map (lon, lat) [or (u, v) for disc/...] to the map; returns (x, y) or (u, v).
+
+        The north pole is the centre of a north-centred hemisphere map, the south pole is
+        outside it (NaN); Shirley-Chiu's map keeps the points of the axes:
+
+        >>> import numpy as np, sds
+        >>> x, y = sds.Mapping("hemisphere/lambert").forward([0.0, 0.0], [90.0, -10.0], degrees=True)
+        >>> float(np.hypot(x[0], y[0])), bool(np.isnan(x[1]))
+        (0.0, True)
+        >>> [float(c) for c in sds.Mapping("disc/shirley").forward(0.5, 0.0)]
+        [0.5, 0.0]
+        """
         return self._call("forward", a, b, degrees, out)
 
     def inverse(self, a, b, *, degrees: bool = False, out: Optional[Tuple[np.ndarray, np.ndarray]] = None):
-        """Map map points back; returns (lon, lat) [or (u, v) for disc/...]."""
+        """Map map points back; returns (lon, lat) [or (u, v) for disc/...].
+
+        >>> import numpy as np, sds
+        >>> m = sds.Mapping("quincuncial/stereographic/conformal")
+        >>> lon, lat = m.inverse(*m.forward([10.0, -120.0], [45.0, -30.0], degrees=True), degrees=True)
+        >>> bool(np.allclose(lon, [10.0, -120.0]) and np.allclose(lat, [45.0, -30.0]))
+        True
+        >>> u, v = sds.Mapping("disc/shirley").inverse(np.float32(0.5), np.float32(0.0))
+        >>> u.dtype, float(u), float(v)                                  # float32 kept
+        (dtype('float32'), 0.5, 0.0)
+        """
         return self._call("inverse", a, b, degrees, out)
 
     def _need_sphere(self, where: str):
@@ -242,6 +288,12 @@ class Mapping:
         """Map unit vectors (x, y, z) (z north, x at lon 0, y at lon 90 E) to the map.
 
         Any non-zero vector is normalised; the zero vector gives NaN. Always float64.
+
+        >>> import numpy as np, sds
+        >>> m = sds.Mapping("quincuncial/lambert/shirley")
+        >>> x, y = m.forward_xyz([0.0, 0.0], [0.0, 0.0], [2.0, 0.0])   # the north pole; zero
+        >>> bool(np.allclose(m.forward(0.0, np.pi / 2), (x[0], y[0]))), bool(np.isnan(x[1]))
+        (True, True)
         """
         self._need_sphere("forward_xyz")
         m = self._m
@@ -253,7 +305,13 @@ class Mapping:
                     2, out, where, ("x", "y", "z"))
 
     def inverse_xyz(self, a, b, *, out=None):
-        """Map map points back to unit vectors; returns (x, y, z), float64."""
+        """Map map points back to unit vectors; returns (x, y, z), float64.
+
+        >>> import numpy as np, sds
+        >>> x, y, z = sds.Mapping("quincuncial/lambert/shirley").inverse_xyz([0.0, 0.3], [0.0, -0.2])
+        >>> bool(np.allclose(x**2 + y**2 + z**2, 1.0)), float(z[0])   # the centre is the north pole
+        (True, 1.0)
+        """
         self._need_sphere("inverse_xyz")
         m = self._m
         if _dask.is_dask(a) or _dask.is_dask(b):

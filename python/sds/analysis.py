@@ -29,7 +29,13 @@ def _mapping(spec: Union[str, Mapping]) -> Mapping:
 
 class Tissot:
     """Tissot's indicatrix at many points: arrays ``a, b, h, k, theta_prime, s, omega, D_A, D_I``
-    (angles in radians), each of the broadcast shape of the inputs."""
+    (angles in radians), each of the broadcast shape of the inputs; ``t["a"]`` is ``t.a``.
+
+    >>> import sds
+    >>> t = sds.tissot("hemisphere/stereographic", [0.3, 1.0], [0.4, 0.2])
+    >>> t.D_I.shape, t["D_I"] is t.D_I
+    ((2,), True)
+    """
 
     __slots__ = TISSOT_FIELDS
 
@@ -42,6 +48,12 @@ class Tissot:
         return getattr(self, name)
 
     def as_dict(self) -> Dict[str, np.ndarray]:
+        """The fields as a dict, in the order of ``TISSOT_FIELDS``.
+
+        >>> import sds
+        >>> list(sds.tissot("disc/shirley", 0.2, 0.1).as_dict())
+        ['a', 'b', 'D_A', 'D_I', 'h', 'k', 'theta_prime', 's', 'omega']
+        """
         return {n: getattr(self, n) for n in TISSOT_FIELDS}
 
     def __repr__(self) -> str:
@@ -53,6 +65,18 @@ def tissot(spec: Union[str, Mapping], p, q, *, degrees: bool = False) -> Tissot:
 
     ``p, q`` are (lon, lat) in radians (degrees with ``degrees=True``) for sphere mappings, or
     (u, v) for ``disc/...``; any broadcastable shapes. Outside the domain every value is NaN.
+
+    Lambert's azimuthal map is equal-area (D_A = 1 everywhere) and, on the unit disc, scales the
+    pole by 1/sqrt(2) in every direction; the stereographic map is conformal (D_I = 1):
+
+    >>> import numpy as np, sds
+    >>> t = sds.tissot("hemisphere/lambert", 0.0, 90.0, degrees=True)
+    >>> bool(np.isclose(t.a, 2**-0.5) and np.isclose(t.b, 2**-0.5) and np.isclose(t.D_A, 1.0))
+    True
+    >>> bool(np.allclose(sds.tissot("hemisphere/stereographic", [0.3, 1.0], [0.4, 0.2]).D_I, 1.0))
+    True
+    >>> bool(np.isnan(sds.tissot("hemisphere/lambert", 0.0, -0.5).a))   # the other hemisphere
+    True
     """
     m = _mapping(spec)
     core = m._m
@@ -111,6 +135,11 @@ class Analysis:
     normalised), so statistics mean "fraction of the sphere" (or of the disc) rather than
     "fraction of the map". ``summary``: for ``D_A`` (taken as max(D_A, 1/D_A), so shrinking and
     growing count alike) and ``D_I``: mean, p50, p95, p99, max under those weights.
+
+    >>> import sds
+    >>> a = sds.analyze("disc/shirley", grid=32)
+    >>> a.D_A.shape, a.D_I.shape, sorted(a.summary["D_I"])
+    ((32, 32), (32, 32), ['max', 'mean', 'p50', 'p95', 'p99'])
     """
 
     spec: str
@@ -121,11 +150,28 @@ class Analysis:
     summary: Dict[str, Dict[str, float]] = field(default_factory=dict)
 
     def as_json(self) -> dict:
+        """The spec, the grid and the statistics as plain JSON-ready values (no arrays).
+
+        >>> import json, sds
+        >>> doc = sds.analyze("disc/shirley", grid=16).as_json()
+        >>> doc["spec"], doc["grid"], sorted(doc["D_A"]) == sorted(doc["D_I"])
+        ('disc/shirley', 16, True)
+        >>> len(json.dumps(doc)) > 0
+        True
+        """
         return {"spec": self.spec, "grid": self.grid, "weighting": "domain area", **self.summary}
 
 
 def analyze(spec: Union[str, Mapping], grid: int = 512) -> Analysis:
-    """The distortion fields of ``spec`` on a ``grid`` x ``grid`` image of its map, with statistics."""
+    """The distortion fields of ``spec`` on a ``grid`` x ``grid`` image of its map, with statistics.
+
+    Lambert's azimuthal map is equal-area, so its D_A is 1 all over the map:
+
+    >>> import sds
+    >>> stats = sds.analyze("hemisphere/lambert", grid=64).summary
+    >>> round(stats["D_A"]["max"], 9), round(stats["D_A"]["mean"], 9)
+    (1.0, 1.0)
+    """
     m = _mapping(spec)
     x, y = map_grid(m, grid)
     p, q = m.inverse(x, y)

@@ -244,6 +244,17 @@ def reproject(
     Returns
     -------
     numpy.ndarray of shape (height, width, C [+1]) (2-D for a 2-D input), the input's dtype.
+
+    Examples
+    --------
+    An image of one colour stays that colour inside a disc map; outside the disc (the corners)
+    is the background (0 for integers):
+
+    >>> import numpy as np, sds
+    >>> world = np.full((64, 128, 3), 200, np.uint8)          # equirect, 2:1
+    >>> disc = sds.reproject(world, "sphere/lambert", size=32)
+    >>> disc.shape, disc.dtype, disc[16, 16].tolist(), disc[0, 0].tolist()
+    ((32, 32, 3), dtype('uint8'), [200, 200, 200], [0, 0, 0])
     """
     where = "sds.reproject"
     try:
@@ -342,6 +353,14 @@ def tile_quincuncial(x: Any, y: Any) -> Tuple[np.ndarray, np.ndarray]:
     the point of the map that (x, y) stands for: ``m.inverse(*sds.tile_quincuncial(x, y))`` is
     the sphere point of any point of the plane. Points of the square are returned unchanged;
     NaN and inf give NaN. Arrays broadcast; the result is float64.
+
+    (1.5, 0) lies in the copy centred at (2, 0) (i + j = 1: turned), 0.5 left of its centre, so
+    it stands for the point 0.5 right of the map's centre:
+
+    >>> import sds
+    >>> x, y = sds.tile_quincuncial([1.5, 0.25], [0.0, -0.5])
+    >>> x.tolist(), y.tolist()
+    ([0.5, 0.25], [0.0, -0.5])
     """
     xa = np.asarray(x, dtype=np.float64)
     ya = np.asarray(y, dtype=np.float64)
@@ -370,6 +389,15 @@ def read_image(path: Union[str, os.PathLike], max_pixels: int = DEFAULT_MAX_PIXE
     The header is checked before the pixels are allocated: an image of more than ``max_pixels``
     pixels is refused (a guard against decompression bombs). Missing, empty, truncated and corrupt
     files raise ValueError with a sentence that names the file.
+
+    >>> import sds
+    >>> world = sds.read_image(sds.data_path("bluemarble-4096x2048.jpg"))
+    >>> world.shape, world.dtype
+    ((2048, 4096, 3), dtype('uint8'))
+    >>> sds.read_image("/nowhere/missing.png")
+    Traceback (most recent call last):
+    ...
+    ValueError: cannot read '/nowhere/missing.png': there is no such file
     """
     if not isinstance(max_pixels, (int, np.integer)) or max_pixels < 1:
         raise ValueError(f"sds.read_image: max_pixels must be a positive integer, not {max_pixels!r}")
@@ -416,6 +444,17 @@ def write_image(
     clamped to 0..1, as 32-bit float in TIFF, OpenEXR and HDR (integers are scaled to 0..1
     there). Formats without alpha (JPEG, HDR) get the alpha composited over ``background``.
     PNG uses fast compression.
+
+    PNG is lossless, so a uint8 image reads back as it was written:
+
+    >>> import os, tempfile, numpy as np, sds
+    >>> img = np.arange(48, dtype=np.uint8).reshape(4, 4, 3)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = os.path.join(folder, "tiny.png")
+    ...     sds.write_image(path, img)
+    ...     back = sds.read_image(path)
+    >>> back.dtype, bool((back == img).all())
+    (dtype('uint8'), True)
     """
     arr = np.asarray(array)
     if arr.ndim == 2:

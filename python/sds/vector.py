@@ -126,7 +126,18 @@ class World:
 
 def load_world(data: Union[str, os.PathLike, None] = None) -> World:
     """Load vector data: ``None`` or ``'110m'`` (embedded Natural Earth countries 1:110m),
-    ``'50m'``, ``'land-110m'``, ``'land-50m'``, or a path to a GeoJSON or TopoJSON file."""
+    ``'50m'``, ``'land-110m'``, ``'land-50m'``, or a path to a GeoJSON or TopoJSON file.
+
+    The land files have coastlines and no borders; every point is lon/lat in degrees:
+
+    >>> import numpy as np, sds
+    >>> land = sds.load_world("land-110m")
+    >>> land.name, len(land.coastlines) > 100, len(land.borders)
+    ('land-110m', True, 0)
+    >>> pts = np.concatenate(land.coastlines)
+    >>> bool((np.abs(pts[:, 0]) <= 180).all() and (np.abs(pts[:, 1]) <= 90).all())
+    True
+    """
     key = "110m" if data is None else str(data)
     if key in EMBEDDED:
         return _load_cached(str(data_path(EMBEDDED[key])), key)
@@ -797,7 +808,16 @@ def draw_map(
 ) -> MapPicture:
     """A world map of ``spec``: ocean and land fill (or ``raster``, an RGB(A) image already in the
     map's projection, ``size`` x ``size``), coastlines, borders, a graticule every
-    ``graticule_step`` degrees (None: none) and optionally Tissot's indicatrices."""
+    ``graticule_step`` degrees (None: none) and optionally Tissot's indicatrices.
+
+    The picture is written with ``.save(path)`` (.svg or .png), or taken as SVG text or as an
+    RGBA array:
+
+    >>> import sds
+    >>> pic = sds.draw_map("sphere/lambert", size=64)
+    >>> pic.to_svg().startswith("<svg"), pic.to_array().shape
+    (True, (64, 64, 4))
+    """
     m = spec if isinstance(spec, Mapping) else Mapping(spec)
     if m.domain == "disc":
         raise ValueError(f"{m.spec} maps the disc, not the sphere: choose a hemisphere/, sphere/ or quincuncial/ spec")
