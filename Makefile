@@ -24,7 +24,7 @@ $(BUILD_STAMP): $(DEPS_STAMP) $(RUST_SOURCES)
 	VIRTUAL_ENV=$(abspath $(VENV)) flock $(VENV)/.build-lock $(VENV)/bin/maturin develop --release --quiet
 	@touch $@
 
-test: setup test-rust test-python
+test: setup test-rust test-python test-docs
 
 test-rust:
 	cargo test --quiet -p sphere-disc-square -p sphere-disc-square-image
