@@ -82,13 +82,39 @@ def test_licence_and_metadata():
     assert {"Source", "Issues", "Paper"} <= set(py["urls"]) and py["keywords"] and py["classifiers"]
 
 
-CRATES = {"sds": ("sphere-disc-square", "sds"), "sds-image": ("sphere-disc-square-image", "sds_image"),
-          "sds-python": ("sphere-disc-square-python", "_core")}
+# The naming rule, for every crate of the workspace (crates/FOLDER): the folder `sds` is the
+# package `sphere-disc-square`, a folder `sds-X` the package `sphere-disc-square-X` (crates.io
+# names: `sds` alone is short and generic); the library keeps the short name, the folder with
+# `-` as `_` (`sds`, `sds_image`, ...), except the Python extension, whose library is `_core`
+# (the module sds._core). Dependencies name the package and keep the short name as the key:
+# `sds = { package = "sphere-disc-square", path = "../sds" }`.
+LIB_EXCEPTIONS = {"sds-python": "_core"}
+CRATES = sorted(p.parent.name for p in (REPO / "crates").glob("*/Cargo.toml"))
 
 
-@pytest.mark.parametrize("folder", sorted(CRATES))
+def _package_name(folder: str) -> str:
+    assert folder == "sds" or folder.startswith("sds-"), folder
+    return "sphere-disc-square" + folder[len("sds"):]
+
+
+def test_workspace_is_the_crates_folder():
+    ws = tomllib.loads((REPO / "Cargo.toml").read_text())["workspace"]["members"]
+    assert sorted(ws) == [f"crates/{c}" for c in CRATES]
+
+
+def test_make_names_real_packages():
+    # `cargo test -p NAME` etc. in the Makefile and mk/*.mk take package names, not folders
+    # (`-p sds-raster` would fail: the package is sphere-disc-square-raster).
+    names = {_package_name(c) for c in CRATES}
+    used = set()
+    for f in [REPO / "Makefile", *sorted((REPO / "mk").glob("*.mk"))]:
+        used |= {m for m in re.findall(r"(?:^|\s)-p\s+((?:sds|sphere-disc-square)[A-Za-z0-9_-]*)", f.read_text(), re.M)}
+    assert used and used <= names, sorted(used - names)
+
+
+@pytest.mark.parametrize("folder", CRATES)
 def test_crates_are_ready_to_publish(folder):
-    package, lib = CRATES[folder]
+    package, lib = _package_name(folder), LIB_EXCEPTIONS.get(folder, folder.replace("-", "_"))
     d = REPO / "crates" / folder
     toml = tomllib.loads((d / "Cargo.toml").read_text())
     assert toml["package"]["name"] == package and toml["lib"]["name"] == lib

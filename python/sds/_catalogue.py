@@ -163,7 +163,18 @@ def _find(rows, name, what):
 
 @functools.lru_cache(maxsize=1)
 def catalogue() -> Catalogue:
-    """The catalogue of the core: methods, projections, layout families, option specs."""
+    """The catalogue of the core: methods, projections, layout families, option specs.
+
+    Shirley-Chiu's concentric map is the equal-area method (Lambers 2016, section 2.2) and
+    Lambert's azimuthal projection the equal-area projection (section 3.1):
+
+    >>> import sds
+    >>> cat = sds.catalogue()
+    >>> cat.method("shirley").equal_area, cat.equal_area().name
+    (True, 'lambert')
+    >>> "quincuncial/lambert/shirley" in cat.specs("quincuncial")
+    True
+    """
     raw = _core._catalogue()
 
     def proj(d):
