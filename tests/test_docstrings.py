@@ -47,3 +47,13 @@ def test_docstring_has_an_example_that_runs(name):
         runner.run(t)
     result = runner.summarize(verbose=False)
     assert result.failed == 0, f"{name}: {result.failed} of {result.attempted} examples failed (see the output above)"
+
+
+def test_api_reference_lists_every_public_name():
+    # docs/api.md (the page `make docs` renders) documents each name of sds.__all__.
+    from pathlib import Path
+
+    api = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text()
+    missing = [n for n in sds.__all__ if n != "__version__"
+               and f"autofunction:: sds.{n}\n" not in api and f"autoclass:: sds.{n}\n" not in api]
+    assert not missing, missing
