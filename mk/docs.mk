@@ -27,7 +27,7 @@ docs: setup $(DOCS_STAMP) docs-rust
 test-docs: docs
 	$(PY) -c 'import pathlib, re, sys; \
 	  d = pathlib.Path("$(DOCS_OUT)"); html = (d / "index.html").read_text(); \
-	  links = sorted({h for h in re.findall(r"href=\"([^\"#:]+)\"", html)}); \
+	  links = sorted({h.split("?")[0] for h in re.findall(r"href=\"([^\"#:]+)\"", html)}); \
 	  bad = [h for h in links if not (d / h).exists()]; \
 	  need = ["rust/sds/index.html", "rust/sds_image/index.html", "api.html"]; \
 	  miss = [n for n in need if n not in links]; \
