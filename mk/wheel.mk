@@ -1,15 +1,16 @@
 # `make wheel`: the release wheel and sdist into dist/, as published: an abi3 wheel (CPython 3.10+)
 # tagged manylinux2014 (glibc 2.17: RHEL 7+, Ubuntu 14.04+, Debian 8+), linked through zig
 # (requirements-wheel.txt) so that it needs no newer glibc symbol than that, and stripped
-# (pyproject.toml: strip = true). Its own target folder (target/wheel), so that it does not
-# relink what `make setup` built.
+# (pyproject.toml: strip = true). maturin passes the target triple to cargo, so the wheel's
+# objects go to target/x86_64-unknown-linux-gnu/ and do not replace what `make setup` built in
+# target/release/ (host build scripts and proc macros can be reused from there).
 # `make test-wheel`: tools/test_wheel.py on dist/: tags, contents and metadata, then a fresh venv
 # with only the wheel running the README's tour and `sds paper` outside the tree, and the same
 # with Python 3.10 and numpy 1.24 (skipped with a message where no Python 3.10 is found).
 # .ci/run runs it after `make test`.
 
 WHEEL_STAMP := $(VENV)/.wheel-deps-installed
-WHEEL_TARGET := target/wheel
+WHEEL_TARGET := target
 
 .PHONY: wheel test-wheel
 

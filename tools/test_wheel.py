@@ -59,9 +59,10 @@ def run(cmd, cwd, env=None, input_text=None, shell=False) -> subprocess.Complete
 def check_wheel(whl: Path) -> None:
     name = whl.name
     check(
-        re.fullmatch(r"sphere_disc_square-[^-]+-cp310-abi3-manylinux_2_17_x86_64\.manylinux2014_x86_64\.whl", name)
+        re.fullmatch(r"sphere_disc_square-[^-]+-cp310-abi3-(manylinux_2_17_x86_64\.manylinux2014_x86_64"
+                     r"|manylinux2014_x86_64\.manylinux_2_17_x86_64)\.whl", name)
         is not None,
-        f"wheel name has tags cp310-abi3-manylinux_2_17_x86_64.manylinux2014_x86_64: {name}",
+        f"wheel name has the tags cp310-abi3, manylinux2014_x86_64 and manylinux_2_17_x86_64: {name}",
     )
     with zipfile.ZipFile(whl) as zf:
         names = set(zf.namelist())
@@ -69,7 +70,7 @@ def check_wheel(whl: Path) -> None:
         wheel_meta = zf.read(f"{dist_info}/WHEEL").decode()
         tags = sorted(line.split(": ", 1)[1] for line in wheel_meta.splitlines() if line.startswith("Tag: "))
         check(
-            tags == ["cp310-abi3-manylinux_2_17_x86_64", "cp310-abi3-manylinux2014_x86_64"],
+            tags == sorted(["cp310-abi3-manylinux_2_17_x86_64", "cp310-abi3-manylinux2014_x86_64"]),
             f"WHEEL tags: {tags}",
         )
         meta = zf.read(f"{dist_info}/METADATA").decode()
