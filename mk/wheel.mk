@@ -12,7 +12,7 @@
 WHEEL_STAMP := $(VENV)/.wheel-deps-installed
 WHEEL_TARGET := target
 
-.PHONY: wheel test-wheel
+.PHONY: wheel test-wheel crate
 
 $(WHEEL_STAMP): requirements-wheel.txt $(DEPS_STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-wheel.txt
@@ -27,3 +27,8 @@ wheel: $(WHEEL_STAMP)
 
 test-wheel: wheel
 	$(PY) tools/test_wheel.py dist
+
+# `make crate`: the core crate as crates.io gets it (target/package/sphere-disc-square-*.crate),
+# built once from the packaged sources to check that it stands alone (cargo package's verify).
+crate:
+	cargo package --locked -p sphere-disc-square
