@@ -20,7 +20,7 @@ if _os.path.basename(_sys.argv[0] if _sys.argv else "") == "sds":
 
 from ._api import Mapping, describe, list_mappings  # noqa: E402
 from ._catalogue import catalogue  # noqa: E402
-from ._core import __version__  # noqa: E402
+from ._core import SpecError, __version__  # noqa: E402
 from .analysis import Analysis, Tissot, analyze, tissot  # noqa: E402
 from .raster import read_image, reproject, tile_quincuncial, write_image  # noqa: F401, E402
 
@@ -51,6 +51,7 @@ __all__ = [
     "analyze",
     "Tissot",
     "Analysis",
+    "SpecError",
     "reproject",
     "read_image",
     "write_image",

@@ -11,7 +11,7 @@ with ``@command(NAME, summary=..., description=..., examples=[...], arguments=[A
 A command that reads points the way ``sds forward`` does (``sds analyze --points``) builds a
 ``compute`` function over column arrays and hands it to ``filter_points``.
 
-Stream format (binding, from DESIGN.md "CLI"):
+Stream format (binding, from docs/conventions.md section 9):
 - input: one point a line; the first two numbers (three with ``--xyz`` on the sphere side) are
   separated by a run of spaces/tabs or by one comma (with optional spaces around it);
 - lines that are blank or whose first non-blank character is ``#`` are copied to the output (trailing
@@ -146,7 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
 def _version() -> str:
     # The extension's own version (the crate's, which is the package's): importlib.metadata
     # would cost every start some 30 ms.
-    return str(getattr(_core, "__version__", "unknown"))
+    return _core.__version__
 
 
 # ---------------------------------------------------------------------------------------------
@@ -228,12 +228,12 @@ def _silence_stdout() -> None:
 
 
 def _mapping(spec: str):
-    """``sds.Mapping(spec)``, with the API's ValueError (which lists what is valid) as a usage error."""
+    """``sds.Mapping(spec)``, with the API's SpecError (which lists what is valid) as a usage error."""
     import sds
 
     try:
         return sds.Mapping(spec)
-    except ValueError as exc:
+    except sds.SpecError as exc:
         # the API's "Mapping: " prefix names the Python function, not what the user typed
         message = str(exc).strip().removeprefix("Mapping: ") or f"{spec!r} is not a valid mapping spec."
         if message[-1:].isalnum():

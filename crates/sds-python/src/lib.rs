@@ -8,6 +8,19 @@ use numpy::{PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+mod format;
+
+pyo3::create_exception!(
+    sds,
+    SpecError,
+    PyValueError,
+    "A spec that names no mapping (or image space), with the parser's sentence: what is wrong and what is valid. A ValueError."
+);
+
+fn spec_err(message: impl Into<String>) -> PyErr {
+    SpecError::new_err(message.into())
+}
+
 /// A parsed mapping (see sds.Mapping for the documented Python API).
 #[pyclass(frozen, name = "_Mapping", module = "sds._core")]
 struct PyMapping {
@@ -41,7 +54,7 @@ where
 impl PyMapping {
     #[new]
     fn new(spec: &str) -> PyResult<Self> {
-        sds::parse(spec).map(|inner| PyMapping { inner }).map_err(|e| PyValueError::new_err(e.0))
+        sds::parse(spec).map(|inner| PyMapping { inner }).map_err(|e| spec_err(e.0))
     }
 
     #[getter]
@@ -164,83 +177,6 @@ impl PyMapping {
     }
 }
 
-/// Append `x` as C's `%.17g` would print it (17 significant digits, trailing zeros removed,
-/// exponent form below 1e-4 and from 1e17 on, at least two exponent digits). No allocation.
-fn push_g17(x: f64, out: &mut Vec<u8>) {
-    use std::io::Write;
-    if x.is_nan() {
-        out.extend_from_slice(b"nan");
-        return;
-    }
-    if x.is_infinite() {
-        out.extend_from_slice(if x > 0.0 { b"inf" } else { b"-inf" });
-        return;
-    }
-    // Rust's precision formatting is correctly rounded, as glibc's printf: "d.dddddddddddddddde-X".
-    let mut buf = [0u8; 40];
-    let len = {
-        let mut cur = std::io::Cursor::new(&mut buf[..]);
-        write!(cur, "{:.16e}", x.abs()).expect("40 bytes hold any f64");
-        cur.position() as usize
-    };
-    let text = &buf[..len];
-    let e_at = text.iter().position(|&c| c == b'e').expect("exponent form");
-    let mut digits = [0u8; 17];
-    digits[0] = text[0];
-    digits[1..].copy_from_slice(&text[2..e_at]);
-    let (neg_exp, exp_digits) = match text[e_at + 1] {
-        b'-' => (true, &text[e_at + 2..len]),
-        _ => (false, &text[e_at + 1..len]),
-    };
-    let mut exp: i32 = 0;
-    for &c in exp_digits {
-        exp = exp * 10 + (c - b'0') as i32;
-    }
-    if neg_exp {
-        exp = -exp;
-    }
-    if x.is_sign_negative() {
-        out.push(b'-');
-    }
-    // Significant digits without trailing zeros (at least one).
-    let mut n = 17;
-    while n > 1 && digits[n - 1] == b'0' {
-        n -= 1;
-    }
-    if (-4..17).contains(&exp) {
-        if exp >= 0 {
-            let int_len = exp as usize + 1;
-            if n <= int_len {
-                out.extend_from_slice(&digits[..int_len]);
-            } else {
-                out.extend_from_slice(&digits[..int_len]);
-                out.push(b'.');
-                out.extend_from_slice(&digits[int_len..n]);
-            }
-        } else {
-            out.extend_from_slice(b"0.");
-            for _ in 0..(-exp - 1) {
-                out.push(b'0');
-            }
-            out.extend_from_slice(&digits[..n]);
-        }
-    } else {
-        out.push(digits[0]);
-        if n > 1 {
-            out.push(b'.');
-            out.extend_from_slice(&digits[1..n]);
-        }
-        out.push(b'e');
-        out.push(if exp < 0 { b'-' } else { b'+' });
-        let a = exp.unsigned_abs();
-        if a >= 100 {
-            out.push(b'0' + (a / 100) as u8);
-        }
-        out.push(b'0' + ((a / 10) % 10) as u8);
-        out.push(b'0' + (a % 10) as u8);
-    }
-}
-
 /// Rows of `%.17g` numbers: `values` is row-major with `n_cols` per row; columns are separated by
 /// one space, rows end with a newline. The CLI's output path (Python's own formatting is its
 /// bottleneck); large tables are formatted on all cores.
@@ -253,15 +189,7 @@ fn format_rows<'py>(py: Python<'py>, values: PyReadonlyArray1<'py, f64>, n_cols:
     }
     let format = |rows: &[f64]| {
         let mut out = Vec::with_capacity(rows.len() * 22);
-        for row in rows.chunks_exact(n_cols) {
-            for (j, &x) in row.iter().enumerate() {
-                if j > 0 {
-                    out.push(b' ');
-                }
-                push_g17(x, &mut out);
-            }
-            out.push(b'\n');
-        }
+        format::push_rows(rows, n_cols, &mut out);
         out
     };
     let bytes = py.detach(|| {
@@ -288,6 +216,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(list_mappings, m)?)?;
     m.add_function(wrap_pyfunction!(catalogue::_catalogue, m)?)?;
     m.add_function(wrap_pyfunction!(format_rows, m)?)?;
+    m.add("SpecError", m.py().get_type::<SpecError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("TISSOT_NAMES", sds::Tissot::NAMES.to_vec())?;
     register_raster(m)?;
@@ -308,6 +237,24 @@ use std::time::Instant;
 
 fn raster_err(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
+}
+
+/// A file problem as Python's exception of its kind: the OSError subclass of the OS's reason
+/// (FileNotFoundError, PermissionError, IsADirectoryError, NotADirectoryError, else OSError)
+/// where the file or its folder could not be opened, read or written; a ValueError where the
+/// file is there but its content or its name is wrong (corrupt, truncated, too large, empty, an
+/// unknown extension). The message names the file either way.
+fn file_err(e: image_io::FileError) -> PyErr {
+    use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyNotADirectoryError, PyOSError, PyPermissionError};
+    use std::io::ErrorKind as K;
+    match e.1 {
+        None => PyValueError::new_err(e.0),
+        Some(K::NotFound) => PyFileNotFoundError::new_err(e.0),
+        Some(K::PermissionDenied) => PyPermissionError::new_err(e.0),
+        Some(K::IsADirectory) => PyIsADirectoryError::new_err(e.0),
+        Some(K::NotADirectory) => PyNotADirectoryError::new_err(e.0),
+        Some(_) => PyOSError::new_err(e.0),
+    }
 }
 
 /// A one-line progress bar on stderr (only when asked: the caller checks for a terminal).
@@ -355,7 +302,7 @@ impl ProgressBar {
 /// Space facts for Python: (canonical name, "spherical"|"planar", disc-shaped, partial, quincuncial).
 #[pyfunction]
 fn _raster_space(spec: &str) -> PyResult<(String, &'static str, bool, bool, bool)> {
-    let s = sds::raster::Space::parse(spec).map_err(raster_err)?;
+    let s = sds::raster::Space::parse(spec).map_err(|e| spec_err(e.0))?;
     let kind = match s.kind() {
         sds::raster::Kind::Spherical => "spherical",
         sds::raster::Kind::Planar => "planar",
@@ -407,8 +354,8 @@ fn _reproject<'py>(
     max_error: f64,
 ) -> PyResult<()> {
     use sds::raster::{Filter, Options, Space};
-    let from = Space::parse(from_space).map_err(raster_err)?;
-    let to = Space::parse(to_space).map_err(raster_err)?;
+    let from = Space::parse(from_space).map_err(|e| spec_err(e.0))?;
+    let to = Space::parse(to_space).map_err(|e| spec_err(e.0))?;
     let opts = Options { filter: Filter::parse(filter).map_err(raster_err)?, alpha, add_alpha, background, tiles, max_error };
     macro_rules! try_type {
         ($t:ty) => {
@@ -460,7 +407,7 @@ fn _read_image<'py>(py: Python<'py>, path: std::path::PathBuf, max_pixels: u64, 
     if progress {
         eprint!("\r\x1b[K");
     }
-    let d = decoded.map_err(|e| PyValueError::new_err(e.0))?;
+    let d = decoded.map_err(file_err)?;
     let shape = (d.height, d.width, d.channels);
     let arr = match d.samples {
         image_io::Samples::U8(v) => numpy::ndarray::Array3::from_shape_vec(shape, v).map(|a| a.into_pyarray(py).into_any()),
@@ -475,7 +422,7 @@ fn _read_image<'py>(py: Python<'py>, path: std::path::PathBuf, max_pixels: u64, 
 /// whether the format holds alpha.
 #[pyfunction]
 fn _check_image_output(path: std::path::PathBuf) -> PyResult<bool> {
-    image_io::check_output(&path).map(|f| f.has_alpha()).map_err(|e| PyValueError::new_err(e.0))
+    image_io::check_output(&path).map(|f| f.has_alpha()).map_err(file_err)
 }
 
 /// Write a C-contiguous (H, W, C) array (uint8, uint16, float32, float64) atomically.
@@ -495,7 +442,7 @@ fn _write_image<'py>(py: Python<'py>, path: std::path::PathBuf, array: &Bound<'p
                 if progress {
                     eprint!("\r\x1b[K");
                 }
-                return r.map_err(|e| PyValueError::new_err(e.0));
+                return r.map_err(file_err);
             }
         };
     }
@@ -510,7 +457,7 @@ fn _write_image<'py>(py: Python<'py>, path: std::path::PathBuf, array: &Bound<'p
 /// read by windows or None), the pixel count checked against `max_pixels`.
 #[pyfunction]
 fn _probe_image(path: std::path::PathBuf, max_pixels: u64) -> PyResult<(&'static str, usize, usize, usize, &'static str, Option<String>)> {
-    let h = image_io::banded::probe(&path, max_pixels).map_err(|e| PyValueError::new_err(e.0))?;
+    let h = image_io::banded::probe(&path, max_pixels).map_err(file_err)?;
     Ok((h.format, h.width, h.height, h.channels, h.sample, h.not_windowed))
 }
 
@@ -537,8 +484,8 @@ fn _reproject_file(
     max_error: f64,
 ) -> PyResult<()> {
     use sds::raster::{Filter, Options, Space};
-    let from = Space::parse(from_space).map_err(raster_err)?;
-    let to = Space::parse(to_space).map_err(raster_err)?;
+    let from = Space::parse(from_space).map_err(|e| spec_err(e.0))?;
+    let to = Space::parse(to_space).map_err(|e| spec_err(e.0))?;
     let opts = Options { filter: Filter::parse(filter).map_err(raster_err)?, alpha, add_alpha, background, tiles: 1, max_error };
     let bar = ProgressBar::new("sds: reprojecting in bands".into(), progress);
     let result = py.detach(|| {
@@ -546,7 +493,7 @@ fn _reproject_file(
         image_io::banded::reproject_file(&input, &output, &from, &to, (width, height), &opts, memory, max_pixels, Some(&cb))
     });
     bar.finish();
-    result.map_err(|e| PyValueError::new_err(e.0))
+    result.map_err(file_err)
 }
 
 fn register_raster(m: &Bound<'_, PyModule>) -> PyResult<()> {
