@@ -11,7 +11,7 @@
    tree, every command of the README's Quick tour (its Python block and its `$ ` lines) and
    `sds paper`.
 5. The oldest supported Python and numpy (3.10, numpy 1.24) the same way, with a smaller `sds paper`
-   run (--size 128 --precision-grid 200); skipped with a message when no Python 3.10 is found (pyenv's, or SDS_PYTHON310).
+   run and a smaller `sds precision --all` (--grid 300); skipped with a message when no Python 3.10 is found (pyenv's, or SDS_PYTHON310).
 
 Exit status 0 when all passed; each failure is printed. Nothing in the tree is written.
 """
@@ -194,9 +194,9 @@ def make_venv(python: str, where: Path, pip_args: list[str]) -> Path | None:
     return where if r.returncode == 0 else None
 
 
-def check_installed(venv: Path, label: str, paper_extra: str = "") -> None:
-    """The README's tour in ``venv`` from a temporary folder; ``paper_extra`` is added to its
-    `sds paper` line (a smaller run)."""
+def check_installed(venv: Path, label: str, smaller: dict[str, str] | None = None) -> None:
+    """The README's tour in ``venv`` from a temporary folder; ``smaller`` maps the start of a tour
+    line (``"sds paper"``) to options added to it (a smaller run of the same code)."""
     py = str(venv / "bin" / "python")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "SDS_DATA", "VIRTUAL_ENV")}
     env["PATH"] = f"{venv / 'bin'}:{env.get('PATH', '')}"
@@ -220,8 +220,9 @@ def check_installed(venv: Path, label: str, paper_extra: str = "") -> None:
         os.symlink(lines[2], work / "data")
         (work / "points.txt").write_text("0.25 -0.5\n0 0\n# a comment\n-0.7 0.1\n")
         for cmd in commands:
-            if cmd.startswith("sds paper") and paper_extra:
-                cmd = f"{cmd} {paper_extra}"
+            for start, extra in (smaller or {}).items():
+                if cmd.startswith(start):
+                    cmd = f"{cmd} {extra}"
             t = time.monotonic()
             r = run(cmd, cwd=work, env=env, shell=True)
             writes = any(o in cmd for o in (".png", ".svg", "--out"))
@@ -274,7 +275,8 @@ def main() -> int:
             print(f"== the oldest supported: {py310} with {OLDEST_NUMPY}")
             venv = make_venv(py310, tmp / "oldest", [str(whl), OLDEST_NUMPY])
             if venv:
-                check_installed(venv, "python 3.10, numpy 1.24", "--size 128 --precision-grid 200")
+                check_installed(venv, "python 3.10, numpy 1.24",
+                                {"sds paper": "--size 128 --precision-grid 200", "sds precision": "--grid 300"})
         print(f"   ({time.monotonic() - t:.0f} s)")
 
     if FAILURES:
