@@ -238,7 +238,7 @@ def check_installed(venv: Path, label: str, smaller: dict[str, str] | None = Non
         missing = [f for f in refs if not (index.parent / f).exists()]
         check(index.exists() and len(refs) > 5 and not missing, f"[{label}] out/paper/index.html and its {len(refs)} files (missing: {missing})")
         # A file error names the file.
-        r = run(["sds", "reproject", "nowhere/missing.jpg", "x.png", "--to", "disc/shirley"], cwd=work, env=env)
+        r = run(["sds", "reproject", "nowhere/missing.jpg", "x.png", "--to", "sphere/lambert"], cwd=work, env=env)
         check(r.returncode != 0 and "nowhere/missing.jpg" in r.stderr, f"[{label}] a missing input is named: {r.stderr.strip()}")
 
 
