@@ -73,7 +73,19 @@ MAX_LEVELS = 32
 
 
 def data_path(name: str = "") -> Path:
-    """The embedded data folder (``data/`` of the source tree; ``SDS_DATA`` overrides it)."""
+    """The embedded data folder, or the file ``name`` in it (Blue Marble, Natural Earth; see
+    ``data/README.md`` in it for sources and licences).
+
+    Looked up in this order: ``SDS_DATA`` when set (a folder laid out the same way); ``sds/data/``
+    beside this module (the installed package, or ``python/sds/data/`` of a clone); ``data/`` two
+    folders above the package. The path is returned whether or not the file exists.
+
+    >>> import sds
+    >>> sds.data_path("bluemarble-4096x2048.jpg").is_file()
+    True
+    >>> sorted(p.name for p in sds.data_path("naturalearth").glob("countries-*.json"))
+    ['countries-110m.json', 'countries-50m.json']
+    """
     env = os.environ.get("SDS_DATA")
     if env:
         return Path(env) / name
@@ -81,7 +93,7 @@ def data_path(name: str = "") -> Path:
     for base in (here.parent / "data", here.parents[2] / "data"):
         if (base / "README.md").exists():
             return base / name
-    return here.parents[2] / "data" / name
+    return here.parent / "data" / name
 
 
 EMBEDDED = {
@@ -116,7 +128,18 @@ def load_world(data: Union[str, os.PathLike, None] = None) -> World:
     """Load vector data: ``None`` or ``'110m'`` (embedded Natural Earth countries 1:110m),
     ``'50m'``, ``'land-110m'``, ``'land-50m'``, or a path to a GeoJSON or TopoJSON file.
     FileNotFoundError for a path that is not there (PermissionError and the like for one that
-    cannot be read), ValueError for a file that is not GeoJSON or TopoJSON."""
+    cannot be read), ValueError for a file that is not GeoJSON or TopoJSON.
+
+    The land files have coastlines and no borders; every point is lon/lat in degrees:
+
+    >>> import numpy as np, sds
+    >>> land = sds.load_world("land-110m")
+    >>> land.name, len(land.coastlines) > 100, len(land.borders)
+    ('land-110m', True, 0)
+    >>> pts = np.concatenate(land.coastlines)
+    >>> bool((np.abs(pts[:, 0]) <= 180).all() and (np.abs(pts[:, 1]) <= 90).all())
+    True
+    """
     key = "110m" if data is None else str(data)
     if key in EMBEDDED:
         return _load_cached(str(data_path(EMBEDDED[key])), key)
@@ -789,7 +812,16 @@ def draw_map(
 ) -> MapPicture:
     """A world map of ``spec``: ocean and land fill (or ``raster``, an RGB(A) image already in the
     map's projection, ``size`` x ``size``), coastlines, borders, a graticule every
-    ``graticule_step`` degrees (None: none) and optionally Tissot's indicatrices."""
+    ``graticule_step`` degrees (None: none) and optionally Tissot's indicatrices.
+
+    The picture is written with ``.save(path)`` (.svg or .png), or taken as SVG text or as an
+    RGBA array:
+
+    >>> import sds
+    >>> pic = sds.draw_map("sphere/lambert", size=64)
+    >>> pic.to_svg().startswith("<svg"), pic.to_array().shape
+    (True, (64, 64, 4))
+    """
     m = _mapping(spec)
     if m.domain == "disc":
         raise ValueError(f"{m.spec} maps the disc, not the sphere: choose a hemisphere/, sphere/ or quincuncial/ spec")
