@@ -557,9 +557,9 @@ def write_report(path: Path, data: dict):
     w("")
     w("## What the kernels do, and what was tried")
     w("")
-    w("- The mappings' one generic formula source runs on `batch::fastmath::Fast`, an f64 whose sin, cos, atan2, "
+    w("- The mappings' one generic formula source runs on `real::Fast`, an f64 whose sin, cos, atan2, "
       "asin, hypot are inlined polynomials of our own (Cody-Waite reduction, coefficients fitted by "
-      "crates/sds/src/batch/fit_fastmath.py), within 1 to 3 ulp of the libm (unit-tested); before, libm calls "
+      "crates/sds/src/fit_fastmath.py), within 1 to 3 ulp of the libm (unit-tested); before, libm calls "
       "(hypot alone a quarter) were most of the time. The scalar API keeps the libm; the two agree to a few ulp. "
       "The golden tests (1e-12 of mpmath) and the property tests run on the kernels.")
     w("- `disc/METHOD` loops are specialised per method (the method a constant inside the loop), so the small "

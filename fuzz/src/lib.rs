@@ -221,7 +221,7 @@ pub fn check_inverse(case: &Case, x: f64, y: f64) {
 }
 
 /// Do the slice kernel's and the per-point function's images of (a, b) agree? Since the slice
-/// kernels use their own inlined elementary functions (crates/sds/src/batch/fastmath.rs, 1-3 ulp
+/// kernels use their own inlined elementary functions (crates/sds/src/fastmath.rs, 1-3 ulp
 /// of the libm that the per-point functions call) they agree to rounding, not bit for bit: 1e-13
 /// on the map, 1e-6 at the documented ill-conditioned places; and on a seam, where one sphere
 /// point has two images, either image is right (both come back to the same point).

@@ -57,7 +57,8 @@
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
-use crate::batch::fastmath as fm;
+use crate::batch::{self, LengthMismatch};
+use crate::fastmath as fm;
 use crate::layout::aspect::{sin_cos_degrees, Aspect};
 use crate::mapping::{Domain, Layout, Mapping};
 use crate::disc_square::Method;
@@ -462,37 +463,14 @@ fn frame_change(e: [f64; 3], n: [f64; 3], lam: f64, phi: f64) -> [[f64; 2]; 2] {
 impl Mapping {
     /// Tissot's indicatrix for many forward-domain points: `out` holds 9 values per point in the
     /// order of [`Tissot::NAMES`] (row-major, `out.len() == 9 * p.len()`). Sphere points in
-    /// radians, or degrees if `degrees`. Parallel above [`crate::batch::PARALLEL_THRESHOLD`] / 8.
-    pub fn tissot_f64(&self, p: &[f64], q: &[f64], out: &mut [f64], degrees: bool) -> Result<(), crate::batch::LengthMismatch> {
-        use rayon::prelude::*;
-        let n = p.len();
-        if q.len() != n || out.len() != 9 * n {
-            return Err(crate::batch::LengthMismatch);
-        }
-        let spherical = self.domain().is_spherical();
-        let one = |i: usize| -> [f64; 9] {
-            let (a, b) = if spherical && degrees {
-                if !(q[i].abs() <= 90.0) || !p[i].is_finite() {
-                    return Tissot::nan().to_array();
-                }
-                ((p[i] % 360.0).to_radians(), q[i].to_radians().clamp(-FRAC_PI_2, FRAC_PI_2))
-            } else {
-                (p[i], q[i])
-            };
+    /// radians, or degrees if `degrees`. Parallel above [`batch::PARALLEL_THRESHOLD`] / 8.
+    pub fn tissot_f64(&self, p: &[f64], q: &[f64], out: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
+        // Out-of-range degrees come back from sphere_in as NaN, whose indicatrix is all NaN.
+        let degrees = degrees && self.domain().is_spherical();
+        batch::run_rows(p, q, out, 8, |p, q| {
+            let (a, b) = batch::sphere_in(p, q, degrees);
             self.tissot(a, b).to_array()
-        };
-        const CHUNK: usize = 1024;
-        let body = |(k, rows): (usize, &mut [f64])| {
-            for (j, row) in rows.chunks_exact_mut(9).enumerate() {
-                row.copy_from_slice(&one(k * CHUNK + j));
-            }
-        };
-        if n < crate::batch::PARALLEL_THRESHOLD / 8 {
-            out.chunks_mut(9 * CHUNK).enumerate().for_each(body);
-        } else {
-            out.par_chunks_mut(9 * CHUNK).enumerate().for_each(body);
-        }
-        Ok(())
+        })
     }
 }
 
@@ -541,6 +519,26 @@ mod tests {
         assert!((t.d_a - 1.0).abs() < 1e-15 && t.b == 0.0 && t.h == 0.0 && t.omega == PI, "{t:?}");
         let t = parse("sphere/equidistant").unwrap().tissot(0.3, -FRAC_PI_2);
         assert!(t.d_a == f64::INFINITY && (t.h - 1.0 / PI).abs() < 1e-16 && (t.b - 1.0 / PI).abs() < 1e-16, "{t:?}");
+    }
+
+    #[test]
+    fn slices_are_the_points_one_by_one() {
+        // Serial and parallel sizes; degrees out of range and NaN give NaN rows.
+        let m = parse("hemisphere/lambert").unwrap();
+        for n in [5usize, 9000] {
+            let lon: Vec<f64> = (0..n).map(|i| -170.0 + 340.0 * i as f64 / n as f64).collect();
+            let mut lat: Vec<f64> = (0..n).map(|i| 89.0 * (i as f64 * 0.37).sin().abs()).collect();
+            (lat[1], lat[2]) = (91.0, f64::NAN);
+            let mut out = vec![0.0; 9 * n];
+            m.tissot_f64(&lon, &lat, &mut out, true).unwrap();
+            for i in 0..n {
+                let want = m.tissot(lon[i].to_radians(), lat[i].to_radians()).to_array();
+                let got = &out[9 * i..9 * i + 9];
+                assert!(got.iter().zip(want).all(|(g, w)| g.to_bits() == w.to_bits() || (i == 1 && g.is_nan())), "{i}: {got:?} {want:?}");
+            }
+            assert!(out[9..27].iter().all(|x| x.is_nan()));
+        }
+        assert!(m.tissot_f64(&[0.0], &[0.0], &mut [0.0; 8], false).is_err());
     }
 
     #[test]

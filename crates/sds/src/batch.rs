@@ -10,10 +10,11 @@
 //! - unit vectors (x, y, z) for sphere points: z to the north pole, x to lon 0, y to lon 90 E.
 //!   Any non-zero finite vector is accepted and normalised; the zero vector is out of the domain.
 //!
-//! Elementary functions: the kernels run the mappings' generic code on [`fastmath::Fast`], whose
-//! sin, cos, atan2, hypot... are inlined polynomials within 1 to 3 ulp of the libm (see
-//! fastmath.rs); the scalar API (`Mapping::forward::<f64>`) keeps the libm. The two agree to a few
-//! ulp, far inside every documented tolerance.
+//! Elementary functions: the kernels run the mappings' generic code on [`Fast`], whose sin, cos,
+//! atan2, hypot... are inlined polynomials within 1 to 3 ulp of the libm ([`crate::fastmath`];
+//! their branch-free forms, for the kernels only, are in [`branch_free`]); the scalar API
+//! (`Mapping::forward::<f64>`) keeps the libm. The two agree to a few ulp, far inside every
+//! documented tolerance.
 //!
 //! Specialised kernels ([`run2_two_pass`]): where a mapping has a branch-free form of its main
 //! path, the loop computes every point with selects instead of branches (so it vectorises) and
@@ -33,7 +34,7 @@
 //! shared by all its callers: per dask worker process set it to the cores that worker should use
 //! (its thread count), not 1 when it runs several tasks at once (see docs/BENCHMARKS.md).
 
-pub mod fastmath;
+pub mod branch_free;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
 mod special;
@@ -43,7 +44,7 @@ use core::f64::consts::FRAC_PI_2;
 use rayon::prelude::*;
 
 use crate::domain::{in_disc, in_square};
-use fastmath::Fast;
+use crate::real::Fast;
 use crate::disc_square::Method;
 use crate::layout::aspect::Aspect;
 use crate::mapping::{Domain, Layout, Mapping, RIM_BAND_F32};
@@ -65,7 +66,7 @@ impl std::error::Error for LengthMismatch {}
 
 /// A sphere point from the caller's units to radians; NaN when out of range.
 #[inline(always)]
-fn sphere_in(lon: f64, lat: f64, degrees: bool) -> (f64, f64) {
+pub(crate) fn sphere_in(lon: f64, lat: f64, degrees: bool) -> (f64, f64) {
     if degrees {
         if !(lat.abs() <= 90.0) || !lon.is_finite() {
             return (f64::NAN, f64::NAN);
@@ -135,6 +136,31 @@ where
         a.chunks(CHUNK).zip(b.chunks(CHUNK)).zip(oa.chunks_mut(CHUNK)).zip(ob.chunks_mut(CHUNK)).for_each(body);
     } else {
         a.par_chunks(CHUNK).zip(b.par_chunks(CHUNK)).zip(oa.par_chunks_mut(CHUNK)).zip(ob.par_chunks_mut(CHUNK)).for_each(body);
+    }
+    Ok(())
+}
+
+/// Run `f` over paired inputs into `W` outputs per point (`out` row-major, `W * a.len()` long),
+/// for per-point work about `cost` times a mapping's: chunks of [`CHUNK`] / `cost` points, in
+/// parallel from [`PARALLEL_THRESHOLD`] / `cost` points (the Tissot field: `cost` 8).
+pub(crate) fn run_rows<const W: usize, F>(a: &[f64], b: &[f64], out: &mut [f64], cost: usize, f: F) -> Result<(), LengthMismatch>
+where
+    F: Fn(f64, f64) -> [f64; W] + Sync,
+{
+    let n = a.len();
+    if b.len() != n || out.len() != W * n {
+        return Err(LengthMismatch);
+    }
+    let chunk = (CHUNK / cost.max(1)).max(1);
+    let body = |((a, b), out): ((&[f64], &[f64]), &mut [f64])| {
+        for ((&p, &q), row) in a.iter().zip(b).zip(out.chunks_exact_mut(W)) {
+            row.copy_from_slice(&f(p, q));
+        }
+    };
+    if n < PARALLEL_THRESHOLD / cost.max(1) {
+        a.chunks(chunk).zip(b.chunks(chunk)).zip(out.chunks_mut(W * chunk)).for_each(body);
+    } else {
+        a.par_chunks(chunk).zip(b.par_chunks(chunk)).zip(out.par_chunks_mut(W * chunk)).for_each(body);
     }
     Ok(())
 }
@@ -398,7 +424,7 @@ macro_rules! with_disc_fast {
 /// `$t` to its colatitude theta(r), clamped to [0, pi/2]: operation for operation
 /// `Projection::hemisphere_radius` and `hemisphere_colatitude` on [`Fast`] (their `scale(c)` a
 /// product by c; fastmath's atan x is atan2(x, 1), asin x is atan2(x, sqrt((1 - x)(1 + x))),
-/// tan x is sin x / cos x), with the branch-free elementary functions of [`fastmath`].
+/// tan x is sin x / cos x), with the branch-free elementary functions of [`branch_free`].
 macro_rules! with_hemisphere {
     ($p:expr, $r:ident, $t:ident => $body:expr) => {{
         use core::f64::consts::{FRAC_PI_2, PI, SQRT_2};
@@ -447,7 +473,7 @@ macro_rules! with_hemisphere {
 /// The pieces of [`with_hemisphere!`]: fastmath's functions without their libm fallback, as
 /// functions (inlined for certain; closures in a `let` may be left as calls in the loop).
 pub(crate) mod hemi {
-    use super::fastmath::{atan2_nofallback, sin_cos_nofallback};
+    use super::branch_free::{atan2_nofallback, sin_cos_nofallback};
 
     /// The closure itself: an argument position, where the closure can carry `#[inline(always)]`
     /// (a function item or a closure bound by `let` may stay a call in a large loop body).
@@ -823,7 +849,7 @@ fn directions(x: &[f64], y: &[f64], z: &[f64], lon: &mut [f64], lat: &mut [f64],
 /// ones; a pole's (0, 0, z) is fine).
 #[inline(always)]
 fn xyz_to_lonlat_fast(x: f64, y: f64, z: f64) -> (f64, f64, bool) {
-    use fastmath::{atan2_nofallback, mask, pick};
+    use branch_free::{atan2_nofallback, mask, pick};
     let h2 = x * x + y * y;
     let z2 = z * z;
     let h = h2.sqrt();

@@ -30,7 +30,7 @@
 use core::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI, SQRT_2};
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::batch::fastmath as fm;
+use crate::fastmath as fm;
 use crate::real::Real;
 
 /// The parameter m = k^2 = 1/2.
@@ -458,7 +458,7 @@ fn sncndn_core<T: Real>(t: T) -> (T, T, T) {
 /// with sn = s P_sn/D, cn = c P_cn/D, dn = P_dn/D, slh = s P_sn P_dn R and sn^2/cn = s^2 P_sn^2 R
 /// with R = 1/(D c P_cn), one division where the quotients take five (cn > 0 here). The
 /// signs come out right without a branch (s odd; c, the P and D even). Within a few ulp of
-/// the generic code (tests of the conformal kernel in batch/special.rs).
+/// the generic code (held to it by the tests of the conformal square -> disc kernel).
 #[inline(always)]
 pub(crate) fn slh_quarter(t: f64) -> (f64, f64) {
     let (s, c) = fm::sin_cos_pio4(t * PI_2K);

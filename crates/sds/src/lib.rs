@@ -19,6 +19,7 @@ pub mod batch;
 pub mod disc_square;
 pub mod domain;
 pub mod eft;
+pub mod fastmath;
 pub mod elliptic;
 pub mod layout;
 pub mod mapping;

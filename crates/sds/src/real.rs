@@ -1,8 +1,9 @@
 //! The scalar every mapping is written over.
 //!
 //! Every formula in this crate is generic over [`Real`], so the same code runs on `f64` (the
-//! values) and on [`Dual2`] (values plus their two partial derivatives, forward-mode automatic
-//! differentiation). The analysis gets exact Jacobians from the very code it analyses, with no
+//! values, with the platform libm), on [`Fast`] (the values, with the inlined elementary
+//! functions of [`crate::fastmath`]: what the slice kernels run) and on [`Dual2`] (values plus
+//! their two partial derivatives, forward-mode automatic differentiation). The analysis gets exact Jacobians from the very code it analyses, with no
 //! finite differences and no second copy of a formula.
 //!
 //! Branches in the mappings compare *values* ([`Real::value`]), never derivative parts, so a
@@ -11,7 +12,7 @@
 use core::fmt::Debug;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::batch::fastmath as fm;
+use crate::fastmath as fm;
 
 /// A real number type: `f64`, or a dual number carrying derivatives.
 ///
@@ -130,7 +131,7 @@ impl Real for f64 {
 
 /// A dual number with two infinitesimal parts: `v + d[0] e0 + d[1] e1`, `e_i e_j = 0`.
 ///
-/// Its elementary functions are the slice kernels' inlined ones ([`crate::batch::fastmath`],
+/// Its elementary functions are the inlined ones of [`crate::fastmath`] (as [`Fast`]'s,
 /// within 1 to 3 ulp of the libm), for the speed of whole Tissot fields.
 ///
 /// Seed the inputs of a two-variable map with `Dual2::var0(a)` and `Dual2::var1(b)`; the output's
@@ -280,6 +281,93 @@ impl Real for Dual2 {
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = fm::sin_cos(self.v);
         (self.chain(s, c), self.chain(c, -s))
+    }
+}
+
+/// An `f64` whose elementary functions are the inlined ones of [`crate::fastmath`] (within 1 to
+/// 3 ulp of the libm): the slice kernels run the generic mapping code on it. Arithmetic is plain
+/// f64 arithmetic.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+#[repr(transparent)]
+pub struct Fast(pub f64);
+
+macro_rules! fast_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for Fast {
+            type Output = Fast;
+            #[inline(always)]
+            fn $f(self, o: Fast) -> Fast {
+                Fast(self.0 $op o.0)
+            }
+        }
+    };
+}
+fast_op!(Add, add, +);
+fast_op!(Sub, sub, -);
+fast_op!(Mul, mul, *);
+fast_op!(Div, div, /);
+
+impl Neg for Fast {
+    type Output = Fast;
+    #[inline(always)]
+    fn neg(self) -> Fast {
+        Fast(-self.0)
+    }
+}
+
+impl Real for Fast {
+    #[inline(always)]
+    fn cst(c: f64) -> Self {
+        Fast(c)
+    }
+    #[inline(always)]
+    fn value(self) -> f64 {
+        self.0
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Fast(self.0.sqrt())
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        Fast(fm::sin_cos(self.0).0)
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        Fast(fm::sin_cos(self.0).1)
+    }
+    #[inline(always)]
+    fn tan(self) -> Self {
+        Fast(fm::tan(self.0))
+    }
+    #[inline(always)]
+    fn asin(self) -> Self {
+        Fast(fm::asin(self.0))
+    }
+    #[inline(always)]
+    fn acos(self) -> Self {
+        Fast(fm::acos(self.0))
+    }
+    #[inline(always)]
+    fn atan(self) -> Self {
+        Fast(fm::atan(self.0))
+    }
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        Fast(fm::atan2(self.0, x.0))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Fast(self.0.abs())
+    }
+    #[inline(always)]
+    fn hypot(self, o: Self) -> Self {
+        Fast(fm::hypot(self.0, o.0))
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = fm::sin_cos(self.0);
+        (Fast(s), Fast(c))
     }
 }
 

@@ -26,7 +26,7 @@
 
 use core::f64::consts::FRAC_PI_2;
 
-use super::fastmath::{mask, pick};
+use super::branch_free::{mask, pick};
 use super::sphere::{disc_point, latitude, point_in, polar};
 use super::{fast_forward, fast_inverse, run2_two_pass, sphere_out, LengthMismatch};
 use crate::disc_square::Method;

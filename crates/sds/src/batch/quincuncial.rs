@@ -7,7 +7,7 @@
 //! three passes a chunk instead (`conformal_staged`), so that the method's step is the
 //! hand-written eight-lane kernel of batch/avx512.rs; the same bits.
 //!
-//! The generic chain ([`Mapping::forward`], [`Mapping::inverse`] on [`super::fastmath::Fast`]):
+//! The generic chain ([`Mapping::forward`], [`Mapping::inverse`] on [`crate::real::Fast`]):
 //!
 //! ```text
 //! forward:  (degrees: NaN unless |lat| <= 90 and lon finite; to radians, lat clamped)
@@ -37,7 +37,7 @@
 
 use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use super::fastmath::{mask, pick};
+use super::branch_free::{mask, pick};
 use super::sphere::{disc_point, latitude, point_in, polar};
 use super::{fast_forward, fast_inverse, in_square, run2_two_pass, sphere_out, LengthMismatch};
 use crate::disc_square::Method;

@@ -1,5 +1,5 @@
 //! Specialised forms of a few mappings for the slice kernels only, on plain f64 with the
-//! [`fastmath`](super::fastmath) functions. Each is the generic code's formula rearranged where
+//! [`fastmath`](crate::fastmath) functions. Each is the generic code's formula rearranged where
 //! the range of an argument is known or a step cancels its neighbour; the derivation is in each
 //! doc comment, and the tests below hold each to the generic code (on the platform libm) within a
 //! few ulp over millions of points, the seams, diagonals, poles and signed zeros included. The
@@ -7,7 +7,8 @@
 
 use core::f64::consts::PI;
 
-use super::fastmath::{atan_ratio, mask, pick, sin_cos_pio4};
+use super::branch_free::{atan_ratio, mask, pick};
+use crate::fastmath::sin_cos_pio4;
 use crate::disc_square::elliptical::{self, NEAR_CORNER_SUM};
 use crate::disc_square::squircle::{NEAR_CORNER, RIM_ULPS};
 
@@ -18,7 +19,7 @@ use crate::disc_square::squircle::{NEAR_CORNER, RIM_ULPS};
 /// of the two coordinates, not a branch around two code paths.
 #[inline(always)]
 pub fn shirley_disc_to_square(u: f64, v: f64) -> (f64, f64) {
-    let r = super::fastmath::hypot(u, v);
+    let r = crate::fastmath::hypot(u, v);
     let (au, av) = (u.abs(), v.abs());
     let flat = mask(au >= av);
     let (p, q) = (pick(flat, v, u), pick(flat, au, av));

@@ -28,7 +28,7 @@
 //!
 //! The main pass computes exactly these operations in the same order (so the same bits), with
 //! every `if` a select ([`mask`]/[`pick`]) and the elementary functions the branch-free forms of
-//! [`super::fastmath`] ([`sin_cos_nofallback`], [`atan2_nofallback`]), whose only difference
+//! [`super::branch_free`] ([`sin_cos_nofallback`], [`atan2_nofallback`]), whose only difference
 //! from the generic ones is the libm fallback for arguments the main pass never gives them
 //! valid. A point whose value needs a step the main pass leaves out is flagged and redone by the
 //! generic code:
@@ -62,7 +62,7 @@
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
-use super::fastmath::{atan2_nofallback, mask, pick, sin_cos_nofallback};
+use super::branch_free::{atan2_nofallback, mask, pick, sin_cos_nofallback};
 use super::hemi::{atan, sin, tan};
 use super::{fast_forward, fast_inverse, sphere_in, sphere_out, LengthMismatch};
 use crate::layout::aspect::Aspect;
@@ -70,7 +70,7 @@ use crate::mapping::{Layout, Mapping};
 use crate::sphere_disc::Projection;
 
 #[cfg(doc)]
-use super::fastmath::Fast;
+use crate::real::Fast;
 
 /// The f64 pi/2's shortfall from the true pi/2 (`crate::sphere_disc`'s FRAC_PI_2_LO).
 pub(super) const PIO2_LO: f64 = 6.123233995736766e-17;
@@ -379,7 +379,7 @@ mod tests {
     }
 
     /// A longitude near fastmath's REDUCE_LIMIT (there the fast sin_cos would need the libm).
-    const REDUCE_LIMIT_PROBE: f64 = super::super::fastmath::REDUCE_LIMIT;
+    const REDUCE_LIMIT_PROBE: f64 = crate::fastmath::REDUCE_LIMIT;
 
     /// Disc points: area-uniform, then the seams: the centre with signed zeros, the axes, the
     /// rim (on, an ulp in, an ulp out), tiny points around hypot's scaling bound, the whole-sphere

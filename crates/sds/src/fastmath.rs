@@ -1,6 +1,7 @@
-//! Elementary functions for the slice kernels, inlined and call-free, so that a loop over a
-//! mapping is one straight piece of code instead of a chain of libm calls (the libm calls were
-//! most of the time of every sphere mapping: hypot alone a quarter, then sincos, atan2, atan).
+//! Elementary functions, inlined and call-free, so that a loop over a mapping is one straight
+//! piece of code instead of a chain of libm calls (the libm calls were most of the time of every
+//! sphere mapping: hypot alone a quarter, then sincos, atan2, atan). The ground floor of the
+//! crate: it uses nothing of it.
 //!
 //! Our own construction from textbook methods; the coefficients are fitted here
 //! (`fit_fastmath.py` beside this file: least squares at 50 digits on Chebyshev nodes):
@@ -20,29 +21,28 @@
 //! atan2 within 2 ulp; asin, acos, tan within 3 ulp (a quotient's rounding on top of atan's). Special values follow IEEE 754 (signed
 //! zeros, NaN in NaN out); infinite arguments go to the libm.
 //!
-//! [`Fast`] is an `f64` whose [`Real`] methods are these, so the same generic mapping code runs
-//! through it (one formula source per mapping). The plain `f64` impl keeps the platform libm: the
-//! scalar API (`Mapping::forward::<f64>`) uses that; the slice kernels use `Fast`. They agree to
-//! a few ulp (about 1e-15 relative), far inside every documented tolerance. [`crate::Dual2`]
-//! (the analysis's exact Jacobians) evaluates its values and derivatives with these too: the
-//! Tissot field's time was a third libm calls, and its tolerance (1e-11 of 40-digit truth) is
-//! four orders above their few ulp.
+//! Users: [`crate::real::Fast`], an `f64` whose [`crate::Real`] methods are these, so the same
+//! generic mapping code runs through it (one formula source per mapping). The plain `f64` impl
+//! keeps the platform libm: the scalar API (`Mapping::forward::<f64>`) uses that; the slice
+//! kernels use `Fast`. They agree to a few ulp (about 1e-15 relative), far inside every documented
+//! tolerance. [`crate::Dual2`] (the analysis's exact Jacobians) evaluates its values and
+//! derivatives with these too: the Tissot field's time was a third libm calls, and its tolerance
+//! (1e-11 of 40-digit truth) is four orders above their few ulp. The elliptic functions call
+//! [`sin_cos_pio4`]. The kernels' branch-free variants of these functions (the same operations
+//! as selects, without the libm fallback) are built from the pieces marked `pub(crate)` here.
 
-use core::ops::{Add, Div, Mul, Neg, Sub};
-
-use crate::real::Real;
 
 // Constants from fit_fastmath.py.
 const PIO2_A: f64 = 1.5707963267341256; // pi/2 to 33 bits
 const PIO2_B: f64 = 6.077100506303966e-11; // the next 33 bits
 const PIO2_C: f64 = 2.0222662487959506e-21; // the rest, to 53 bits
-const PIO2_HI: f64 = 1.5707963267948966;
-const PIO2_LO: f64 = 6.123233995736766e-17;
+pub(crate) const PIO2_HI: f64 = 1.5707963267948966;
+pub(crate) const PIO2_LO: f64 = 6.123233995736766e-17;
 pub(crate) const PIO4_HI: f64 = 0.7853981633974483;
 pub(crate) const PIO4_LO: f64 = 3.061616997868383e-17;
-const PI_HI: f64 = 3.141592653589793;
-const PI_LO: f64 = 1.2246467991473532e-16;
-const TAN_PI_8: f64 = 0.41421356237309503;
+pub(crate) const PI_HI: f64 = 3.141592653589793;
+pub(crate) const PI_LO: f64 = 1.2246467991473532e-16;
+pub(crate) const TAN_PI_8: f64 = 0.41421356237309503;
 const TWO_OVER_PI: f64 = 0.6366197723675814;
 
 /// sin y = y + y^3 SIN(y^2) on |y| <= pi/4 (fit error 7e-20 relative).
@@ -66,7 +66,7 @@ const COS: [f64; 7] = [
     4.745848289083854e-14,
 ];
 /// atan s = s + s^3 ATAN(s^2) on |s| <= tan(pi/8) (fit error 4e-18 relative, of the s^3 term).
-const ATAN: [f64; 12] = [
+pub(crate) const ATAN: [f64; 12] = [
     -0.3333333333333333,
     0.19999999999999804,
     -0.14285714285659412,
@@ -83,7 +83,7 @@ const ATAN: [f64; 12] = [
 
 /// The polynomial with coefficients `c` (lowest first) at z, by Horner's rule.
 #[inline(always)]
-fn horner<const N: usize>(c: &[f64; N], z: f64) -> f64 {
+pub(crate) fn horner<const N: usize>(c: &[f64; N], z: f64) -> f64 {
     let mut acc = c[N - 1];
     let mut i = N - 1;
     while i > 0 {
@@ -126,7 +126,7 @@ const ROUND_MAGIC: f64 = 6755399441055744.0;
 
 /// x = n pi/2 + y0 + y1 with |y0| <= pi/4 (about), y1 the rounding error of y0; n mod 4.
 #[inline(always)]
-fn reduce_pio2(x: f64) -> (u64, f64, f64) {
+pub(crate) fn reduce_pio2(x: f64) -> (u64, f64, f64) {
     let t = x * TWO_OVER_PI + ROUND_MAGIC;
     let quadrant = t.to_bits() & 3; // the integer's low bits (two's complement mod 4)
     let n = t - ROUND_MAGIC;
@@ -141,7 +141,7 @@ fn reduce_pio2(x: f64) -> (u64, f64, f64) {
 
 /// sin(y0 + y1) for |y0| <= pi/4, y1 tiny.
 #[inline(always)]
-fn sin_kernel(y0: f64, y1: f64) -> f64 {
+pub(crate) fn sin_kernel(y0: f64, y1: f64) -> f64 {
     let z = y0 * y0;
     // sin(y0 + y1) = sin y0 + y1 cos y0 + O(y1^2), cos y0 = 1 - z/2 + ...
     y0 + (y0 * z * horner(&SIN, z) + y1 * (1.0 - 0.5 * z))
@@ -149,7 +149,7 @@ fn sin_kernel(y0: f64, y1: f64) -> f64 {
 
 /// cos(y0 + y1) for |y0| <= pi/4, y1 tiny.
 #[inline(always)]
-fn cos_kernel(y0: f64, y1: f64) -> f64 {
+pub(crate) fn cos_kernel(y0: f64, y1: f64) -> f64 {
     let z = y0 * y0;
     let half = 0.5 * z;
     let w = 1.0 - half;
@@ -211,35 +211,6 @@ fn atan_unit(t: f64) -> f64 {
     } else {
         a
     }
-}
-
-/// atan(num / den) for |num| <= den, den > 0 (finite): [`atan_unit`]'s reduction with the
-/// quotient folded in, one division instead of two. For a = |num| > tan(pi/8) den,
-/// atan(a/den) = pi/4 + atan((a/den - 1)/(a/den + 1)) = pi/4 + atan((a - den)/(a + den)); below,
-/// atan(a/den) directly. a - den is exact for a >= den/2 (Sterbenz) and rounds once below, as
-/// t - 1 does in atan_unit. Within 2 ulp of the libm's atan of the exact quotient.
-#[inline(always)]
-pub fn atan_ratio(num: f64, den: f64) -> f64 {
-    let a = num.abs();
-    let upper = mask(a > TAN_PI_8 * den);
-    let s = pick(upper, a - den, a) / pick(upper, a + den, den);
-    let z = s * s;
-    let r = s + s * z * horner(&ATAN, z);
-    pick(upper, PIO4_HI + (r + PIO4_LO), r).copysign(num)
-}
-
-/// All ones where `c`, else zero: for [`pick`].
-#[inline(always)]
-pub(crate) fn mask(c: bool) -> u64 {
-    (c as u64).wrapping_neg()
-}
-
-/// `a` where `m` is all ones, `b` where zero, by bits: the compiler keeps it a blend, where an
-/// `if` on an unpredictable condition may become two copies of the code and a branch between
-/// them (which also stops the loop from being vectorised).
-#[inline(always)]
-pub(crate) fn pick(m: u64, a: f64, b: f64) -> f64 {
-    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }
 
 /// The angle of the point (x, y), as `f64::atan2(y, x)`.
@@ -309,155 +280,12 @@ pub fn tan(x: f64) -> f64 {
     s / c
 }
 
-// --- branch-free forms ------------------------------------------------------------------------
-//
-// The functions above fall back to the libm (a call, behind a branch) for huge or infinite
-// arguments, which keeps a loop over them from being vectorised. The forms below are the same
-// operations, in the same order, with every case a select and the fallback left out: equal to
-// the functions above to the bit where they are valid, finite garbage (or NaN) elsewhere, for
-// kernels that flag the invalid points and redo them through the generic code.
-
-/// [`sin_cos`] for |x| < [`REDUCE_LIMIT`], without the libm fallback: the same bits there
-/// (signed zero included); beyond, and for inf or NaN, garbage (the caller redoes those points).
-/// The quadrant's swap and signs are bit selects, so a loop over it vectorises.
-#[inline(always)]
-pub fn sin_cos_nofallback(x: f64) -> (f64, f64) {
-    let (q, y0, y1) = reduce_pio2(x);
-    let (s, c) = (sin_kernel(y0, y1), cos_kernel(y0, y1));
-    let s = pick(mask(x == 0.0), x, s); // sin(-0) = -0
-    // n = 1, 3 (mod 4) swap sin and cos (the new cosine negated); n = 2, 3 negate both.
-    let swap = (q & 1).wrapping_neg();
-    let (s1, c1) = (pick(swap, c, s), pick(swap, -s, c));
-    let flip = (q & 2) << 62;
-    (f64::from_bits(s1.to_bits() ^ flip), f64::from_bits(c1.to_bits() ^ flip))
-}
-
-/// [`atan_unit`] with its two cases as selects (the same operations, the same bits).
-#[inline(always)]
-fn atan_unit_select(t: f64) -> f64 {
-    let upper = mask(t > TAN_PI_8);
-    let folded = (t - 1.0) / (t + 1.0);
-    let s = pick(upper, folded, t);
-    let z = s * s;
-    let a = s + s * z * horner(&ATAN, z);
-    pick(upper, PIO4_HI + (a + PIO4_LO), a)
-}
-
-/// [`atan2`] for finite arguments, without the libm fallback for infinite ones: the same bits
-/// for finite (y, x), signed zeros and the origin included; NaN for NaN. The octant is a select
-/// of the constant and the sign of a: a, pi/2 - a, pi/2 + a, pi - a (with pi/2 - a computed as
-/// PIO2_HI + (PIO2_LO + (-a)), which is the same rounding as PIO2_HI + (PIO2_LO - a)).
-#[inline(always)]
-pub fn atan2_nofallback(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let steep = mask(ay > ax);
-    let (num, den) = (pick(steep, ax, ay), pick(steep, ay, ax));
-    let q = num / den;
-    let t = pick(mask(den == 0.0), 0.0, q);
-    let a = atan_unit_select(t);
-    let west = mask(x.is_sign_negative());
-    let hi = pick(steep, PIO2_HI, PI_HI);
-    let lo = pick(steep, PIO2_LO, PI_LO);
-    // + a only in the steep west octant; - a in the other two that add a constant
-    let sa = pick(steep & west, a, -a);
-    let turned = hi + (lo + sa);
-    pick(steep | west, turned, a).copysign(y)
-}
-
-// --- the Real type ----------------------------------------------------------------------------
-
-/// An `f64` whose elementary functions are the inlined ones above: the slice kernels run the
-/// generic mapping code on it. Arithmetic is plain f64 arithmetic.
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
-#[repr(transparent)]
-pub struct Fast(pub f64);
-
-macro_rules! fast_op {
-    ($tr:ident, $f:ident, $op:tt) => {
-        impl $tr for Fast {
-            type Output = Fast;
-            #[inline(always)]
-            fn $f(self, o: Fast) -> Fast {
-                Fast(self.0 $op o.0)
-            }
-        }
-    };
-}
-fast_op!(Add, add, +);
-fast_op!(Sub, sub, -);
-fast_op!(Mul, mul, *);
-fast_op!(Div, div, /);
-
-impl Neg for Fast {
-    type Output = Fast;
-    #[inline(always)]
-    fn neg(self) -> Fast {
-        Fast(-self.0)
-    }
-}
-
-impl Real for Fast {
-    #[inline(always)]
-    fn cst(c: f64) -> Self {
-        Fast(c)
-    }
-    #[inline(always)]
-    fn value(self) -> f64 {
-        self.0
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        Fast(self.0.sqrt())
-    }
-    #[inline(always)]
-    fn sin(self) -> Self {
-        Fast(sin_cos(self.0).0)
-    }
-    #[inline(always)]
-    fn cos(self) -> Self {
-        Fast(sin_cos(self.0).1)
-    }
-    #[inline(always)]
-    fn tan(self) -> Self {
-        Fast(tan(self.0))
-    }
-    #[inline(always)]
-    fn asin(self) -> Self {
-        Fast(asin(self.0))
-    }
-    #[inline(always)]
-    fn acos(self) -> Self {
-        Fast(acos(self.0))
-    }
-    #[inline(always)]
-    fn atan(self) -> Self {
-        Fast(atan(self.0))
-    }
-    #[inline(always)]
-    fn atan2(self, x: Self) -> Self {
-        Fast(atan2(self.0, x.0))
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        Fast(self.0.abs())
-    }
-    #[inline(always)]
-    fn hypot(self, o: Self) -> Self {
-        Fast(hypot(self.0, o.0))
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = sin_cos(self.0);
-        (Fast(s), Fast(c))
-    }
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The distance from `got` to `want` in units of the last place of `want`.
-    fn ulps(got: f64, want: f64) -> f64 {
+    pub(crate) fn ulps(got: f64, want: f64) -> f64 {
         if got == want || (got.is_nan() && want.is_nan()) {
             return 0.0;
         }
@@ -465,16 +293,16 @@ mod tests {
         (got - want).abs() / ulp
     }
 
-    struct Lcg(u64);
+    pub(crate) struct Lcg(pub(crate) u64);
     impl Lcg {
-        fn unit(&mut self) -> f64 {
+        pub(crate) fn unit(&mut self) -> f64 {
             self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (self.0 >> 11) as f64 / (1u64 << 53) as f64
         }
     }
 
     /// Random arguments in [-r, r], plus a logarithmic sweep of tiny and special ones.
-    fn args(r: f64, n: usize) -> Vec<f64> {
+    pub(crate) fn args(r: f64, n: usize) -> Vec<f64> {
         let mut g = Lcg(12345);
         let mut v: Vec<f64> = (0..n).map(|_| r * (2.0 * g.unit() - 1.0)).collect();
         for e in -330..=0 {
@@ -541,57 +369,12 @@ mod tests {
     }
 
     #[test]
-    fn reduced_range_forms_agree() {
+    fn reduced_range_form_agrees() {
         // sin_cos_pio4 is sin_cos without the reduction: the same bits on [-pi/4, pi/4].
         for x in args(core::f64::consts::FRAC_PI_4, 400_000).into_iter().filter(|x| x.abs() <= core::f64::consts::FRAC_PI_4) {
             let (a, b) = (sin_cos_pio4(x), sin_cos(x));
             assert_eq!((a.0.to_bits(), a.1.to_bits()), (b.0.to_bits(), b.1.to_bits()), "{x}");
         }
-        // atan_ratio(p, q) against the libm's atan of the exactly rounded quotient and of atan2.
-        let mut g = Lcg(5);
-        for _ in 0..400_000 {
-            let q = g.unit() * 10f64.powi((g.unit() * 20.0) as i32 - 10);
-            let p = q * (2.0 * g.unit() - 1.0);
-            let e = ulps(atan_ratio(p, q), p.atan2(q));
-            assert!(e <= 2.0, "atan_ratio({p}, {q}): {e} ulp");
-        }
-        assert_eq!(atan_ratio(-0.0, 1.0).to_bits(), (-0.0f64).to_bits());
-        assert_eq!(atan_ratio(1.0, 1.0), core::f64::consts::FRAC_PI_4);
-    }
-
-    #[test]
-    fn branch_free_forms_are_the_same_bits() {
-        // sin_cos_nofallback is sin_cos wherever the latter does not fall back to the libm.
-        for r in [1.0, 4.0, 30.0, 1000.0, 0.999 * REDUCE_LIMIT] {
-            for x in args(r, 200_000) {
-                let (a, b) = (sin_cos_nofallback(x), sin_cos(x));
-                assert_eq!((a.0.to_bits(), a.1.to_bits()), (b.0.to_bits(), b.1.to_bits()), "sin_cos({x})");
-            }
-        }
-        for k in -2000..2000 {
-            let x = k as f64 * core::f64::consts::FRAC_PI_4;
-            for x in [x, f64::from_bits(x.to_bits() + 1), f64::from_bits(x.to_bits().max(1) - 1)] {
-                let (a, b) = (sin_cos_nofallback(x), sin_cos(x));
-                assert_eq!((a.0.to_bits(), a.1.to_bits()), (b.0.to_bits(), b.1.to_bits()), "sin_cos({x})");
-            }
-        }
-        // atan2_nofallback is atan2 for finite arguments, at every scale and octant.
-        let mut g = Lcg(123);
-        for _ in 0..400_000 {
-            let (y, x) = (2.0 * g.unit() - 1.0, 2.0 * g.unit() - 1.0);
-            let s = 10f64.powi((g.unit() * 600.0) as i32 - 300);
-            for (y, x) in [(y, x), (y * s, x), (y, x * s), (y, y), (-y, y), (y, 0.0), (0.0, x), (-0.0, x), (y, -0.0)] {
-                assert_eq!(atan2_nofallback(y, x).to_bits(), atan2(y, x).to_bits(), "atan2({y}, {x})");
-                assert_eq!(atan2_nofallback(y, 1.0).to_bits(), atan(y).to_bits(), "atan({y})");
-            }
-        }
-        let z = [0.0, -0.0, 1.0, -1.0, 5e-324, -5e-324, f64::MAX, -f64::MAX, TAN_PI_8, -TAN_PI_8];
-        for y in z {
-            for x in z {
-                assert_eq!(atan2_nofallback(y, x).to_bits(), atan2(y, x).to_bits(), "atan2({y}, {x})");
-            }
-        }
-        assert!(atan2_nofallback(f64::NAN, 1.0).is_nan() && atan2_nofallback(1.0, f64::NAN).is_nan());
     }
 
     #[test]

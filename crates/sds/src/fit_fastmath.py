@@ -1,6 +1,6 @@
 """Coefficients of the polynomials in fastmath.rs: least squares on Chebyshev nodes at 50 digits
 (mpmath), then each coefficient rounded to f64. Prints the Rust constants and the fit's relative
-error before rounding. Run: .venv/bin/python crates/sds/src/batch/fit_fastmath.py
+error before rounding. Run: .venv/bin/python crates/sds/src/fit_fastmath.py
 
 The three fits, each in z = y^2 over the reduced range of the kernel that uses it:
   SIN:  sin y = y + y^3 S(z),             |y| <= pi/4
