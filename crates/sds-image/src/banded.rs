@@ -1,14 +1,15 @@
 //! Images larger than memory: a TIFF read by windows (only the strips or tiles a window
 //! touches are decoded, through a bounded cache), PNG and TIFF written band by band, and
-//! [`reproject_file`], which joins them to `sds::raster::Banded` so that `sds reproject` runs
-//! in bounded memory.
+//! [`reproject_file`], which joins them to `sds_raster::Banded` (the reprojection band by band,
+//! and how the memory is shared out: `Banded::budget`) so that `sds reproject` runs in bounded
+//! memory.
 
 use std::collections::{HashMap, VecDeque};
 use std::fs::File;
 use std::io::{BufReader, Seek, Write};
 use std::path::Path;
 
-use sds::raster::{Banded, Options, RasterError, Sample, Space, Window};
+use sds_raster::{Banded, Options, RasterError, Sample, Space, Window};
 use tiff::decoder::{ChunkType, Decoder, DecodingSampleType};
 use tiff::tags::Tag;
 
@@ -399,14 +400,10 @@ fn run<T: BandSample>(job: &FileJob<'_>, mut reader: TiffWindows) -> Result<(), 
     let p = show(input);
     let (sw, sh, sc) = (reader.width, reader.height, reader.channels);
     let mut banded = Banded::new((sw, sh, sc), from, size, to, opts).map_err(|e| FileError(e.0))?;
-    let ts = std::mem::size_of::<T>();
     let dch = banded.channels();
-    // A quarter for the band and its coordinates, a quarter for the chunk cache, half for the
-    // source window of one tile.
-    let per_row = (size.0 * dch * ts + banded.coordinate_bytes_per_row()) as u64;
-    let band_rows = ((memory / 4) / per_row.max(1)).clamp(1, size.1 as u64) as usize;
-    reader.cache_limit = (memory / 4).max(reader.chunk_bytes());
-    if reader.chunk_bytes() > memory / 2 {
+    let budget = banded.budget(memory, std::mem::size_of::<T>());
+    reader.cache_limit = budget.cache_bytes.max(reader.chunk_bytes());
+    if reader.chunk_bytes() > budget.window_bytes {
         return Err(format!(
             "cannot read {p} within --memory {:.4} MB: each of its strips or tiles takes {:.4} MB decoded; rewrite it as a tiled TIFF (for example 512 x 512 tiles) or raise --memory",
             memory as f64 / 1048576.0,
@@ -414,17 +411,15 @@ fn run<T: BandSample>(job: &FileJob<'_>, mut reader: TiffWindows) -> Result<(), 
         )
         .into());
     }
-    banded.set_tile_width(band_rows.clamp(64, 1024));
-    let max_window = ((memory / 2) / (sc * ts) as u64) as usize;
     let mut fill = |j0: usize, j1: usize, band: &mut [T]| -> Result<(), String> {
         let mut read = |w: &Window, buf: &mut [T]| reader.read(w, buf).map_err(|e| RasterError(e.0));
-        banded.render_within(j0, j1, band, max_window, &mut read).map_err(|e| e.0)?;
+        banded.render_within(j0, j1, band, budget.max_window, &mut read).map_err(|e| e.0)?;
         if let Some(f) = progress {
             f(j1, size.1);
         }
         Ok(())
     };
-    let r = write_bands::<T>(output, size.0, size.1, dch, band_rows, &mut fill);
+    let r = write_bands::<T>(output, size.0, size.1, dch, budget.band_rows, &mut fill);
     // A read error is a sentence about IN already: pass it on without "cannot write OUT".
     r.map_err(|e| match e.0.find("cannot read ") {
         Some(i) => FileError(e.0[i..].to_string()),
@@ -577,13 +572,13 @@ mod tests {
         tiled_tiff(&input, w, h, &rgb, 32, 16);
         for (to, filter, n) in [("quincuncial/stereographic/conformal", "bilinear", 96), ("sphere/lambert", "antialiased", 80), ("equirect", "bicubic", 100)] {
             let to = Space::parse(to).unwrap();
-            let opts = Options { filter: sds::raster::Filter::parse(filter).unwrap(), add_alpha: to.is_disc_shaped(), ..Options::default() };
+            let opts = Options { filter: sds_raster::Filter::parse(filter).unwrap(), add_alpha: to.is_disc_shaped(), ..Options::default() };
             let size = if to == Space::Equirect { (2 * n, n) } else { (n, n) };
             let dch = 3 + opts.add_alpha as usize;
             let mut whole = vec![0u8; size.0 * size.1 * dch];
-            let src = sds::raster::Image { data: &rgb, width: w, height: h, channels: 3 };
-            let mut dst = sds::raster::ImageMut { data: &mut whole, width: size.0, height: size.1, channels: dch };
-            sds::raster::reproject(&src, &Space::Equirect, &mut dst, &to, &opts, None).unwrap();
+            let src = sds_raster::Image { data: &rgb, width: w, height: h, channels: 3 };
+            let mut dst = sds_raster::ImageMut { data: &mut whole, width: size.0, height: size.1, channels: dch };
+            sds_raster::reproject(&src, &Space::Equirect, &mut dst, &to, &opts, None).unwrap();
             for out in ["out.png", "out.tif"] {
                 let out = dir.join(out);
                 // 40 kB: bands of a few rows, tiles split to fit the windows (the antialiased

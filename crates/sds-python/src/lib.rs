@@ -279,7 +279,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Images: reprojection (sds::raster), tiling, and files (image_io). Used by python/sds/raster.py.
+// Images: reprojection (sds_raster), tiling (sds::layout), and files (image_io). Used by python/sds/raster.py.
 // ---------------------------------------------------------------------------------------------
 
 use sds_image as image_io;
@@ -339,21 +339,21 @@ impl ProgressBar {
 /// Space facts for Python: (canonical name, "spherical"|"planar", disc-shaped, partial, quincuncial).
 #[pyfunction]
 fn _raster_space(spec: &str) -> PyResult<(String, &'static str, bool, bool, bool)> {
-    let s = sds::raster::Space::parse(spec).map_err(raster_err)?;
+    let s = sds_raster::Space::parse(spec).map_err(raster_err)?;
     let kind = match s.kind() {
-        sds::raster::Kind::Spherical => "spherical",
-        sds::raster::Kind::Planar => "planar",
+        sds_raster::Kind::Spherical => "spherical",
+        sds_raster::Kind::Planar => "planar",
     };
     Ok((s.name(), kind, s.is_disc_shaped(), s.is_partial(), s.is_quincuncial()))
 }
 
-fn reproject_typed<'py, T: sds::raster::Sample + numpy::Element>(
+fn reproject_typed<'py, T: sds_raster::Sample + numpy::Element>(
     py: Python<'py>,
     src: PyReadonlyArray3<'py, T>,
     mut out: PyReadwriteArray3<'py, T>,
-    from: sds::raster::Space,
-    to: sds::raster::Space,
-    opts: sds::raster::Options,
+    from: sds_raster::Space,
+    to: sds_raster::Space,
+    opts: sds_raster::Options,
     progress: bool,
 ) -> PyResult<()> {
     let (sh, sw, sc) = src.dims().into_pattern();
@@ -362,10 +362,10 @@ fn reproject_typed<'py, T: sds::raster::Sample + numpy::Element>(
     let dst = out.as_slice_mut().map_err(|_| raster_err("sds.reproject: the output array must be C-contiguous"))?;
     let bar = ProgressBar::new("sds: reprojecting".into(), progress);
     let result = py.detach(|| {
-        let img = sds::raster::Image { data, width: sw, height: sh, channels: sc };
-        let mut dst = sds::raster::ImageMut { data: dst, width: dw, height: dh, channels: dc };
+        let img = sds_raster::Image { data, width: sw, height: sh, channels: sc };
+        let mut dst = sds_raster::ImageMut { data: dst, width: dw, height: dh, channels: dc };
         let cb = |d: usize, t: usize| bar.update(d, t);
-        sds::raster::reproject(&img, &from, &mut dst, &to, &opts, Some(&cb))
+        sds_raster::reproject(&img, &from, &mut dst, &to, &opts, Some(&cb))
     });
     bar.finish();
     result.map_err(raster_err)
@@ -374,7 +374,7 @@ fn reproject_typed<'py, T: sds::raster::Sample + numpy::Element>(
 /// Reproject a C-contiguous (H, W, C) array into `out` (same dtype: uint8, uint16, float32 or
 /// float64). See python/sds/raster.py for the documented API.
 #[pyfunction]
-#[pyo3(signature = (src, out, from_space, to_space, filter, alpha, add_alpha, background, tiles, progress, max_error=sds::raster::DEFAULT_MAX_ERROR))]
+#[pyo3(signature = (src, out, from_space, to_space, filter, alpha, add_alpha, background, tiles, progress, max_error=sds_raster::DEFAULT_MAX_ERROR))]
 #[allow(clippy::too_many_arguments)]
 fn _reproject<'py>(
     py: Python<'py>,
@@ -390,7 +390,7 @@ fn _reproject<'py>(
     progress: bool,
     max_error: f64,
 ) -> PyResult<()> {
-    use sds::raster::{Filter, Options, Space};
+    use sds_raster::{Filter, Options, Space};
     let from = Space::parse(from_space).map_err(raster_err)?;
     let to = Space::parse(to_space).map_err(raster_err)?;
     let opts = Options { filter: Filter::parse(filter).map_err(raster_err)?, alpha, add_alpha, background, tiles, max_error };
@@ -427,7 +427,7 @@ fn _tile_quincuncial<'py>(
     }
     py.detach(|| {
         for i in 0..x.len() {
-            (ox[i], oy[i]) = sds::raster::tile_quincuncial(x[i], y[i]);
+            (ox[i], oy[i]) = sds::layout::quincuncial::tile_quincuncial(x[i], y[i]);
         }
     });
     Ok(())
@@ -501,7 +501,7 @@ fn _probe_image(path: std::path::PathBuf, max_pixels: u64) -> PyResult<(&'static
 /// Reproject a TIFF file into a PNG or TIFF file in bands, within `memory` bytes (the
 /// out-of-core path of `sds reproject`; see crates/sds-image/src/banded.rs).
 #[pyfunction]
-#[pyo3(signature = (input, output, from_space, to_space, width, height, filter, alpha, add_alpha, background, memory, max_pixels, progress, max_error=sds::raster::DEFAULT_MAX_ERROR))]
+#[pyo3(signature = (input, output, from_space, to_space, width, height, filter, alpha, add_alpha, background, memory, max_pixels, progress, max_error=sds_raster::DEFAULT_MAX_ERROR))]
 #[allow(clippy::too_many_arguments)]
 fn _reproject_file(
     py: Python<'_>,
@@ -520,7 +520,7 @@ fn _reproject_file(
     progress: bool,
     max_error: f64,
 ) -> PyResult<()> {
-    use sds::raster::{Filter, Options, Space};
+    use sds_raster::{Filter, Options, Space};
     let from = Space::parse(from_space).map_err(raster_err)?;
     let to = Space::parse(to_space).map_err(raster_err)?;
     let opts = Options { filter: Filter::parse(filter).map_err(raster_err)?, alpha, add_alpha, background, tiles: 1, max_error };
@@ -543,7 +543,7 @@ fn register_raster(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_probe_image, m)?)?;
     m.add_function(wrap_pyfunction!(_reproject_file, m)?)?;
     m.add("DEFAULT_MAX_PIXELS", image_io::DEFAULT_MAX_PIXELS)?;
-    m.add("RASTER_FILTERS", sds::raster::Filter::NAMES.to_vec())?;
-    m.add("RASTER_MAX_ERROR", sds::raster::DEFAULT_MAX_ERROR)?;
+    m.add("RASTER_FILTERS", sds_raster::Filter::NAMES.to_vec())?;
+    m.add("RASTER_MAX_ERROR", sds_raster::DEFAULT_MAX_ERROR)?;
     Ok(())
 }

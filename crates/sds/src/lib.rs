@@ -9,21 +9,34 @@
 //! assert!((lon - 0.3).abs() < 1e-14 && (lat - 0.5).abs() < 1e-14);
 //! ```
 //!
-//! Layers, each used only by the ones after it: [`real`] (the scalar, with dual numbers),
-//! [`domain`], [`disc_square`] and [`sphere_disc`] (one mapping per file), [`layout`]
-//! (quincuncial arrangement, aspect), [`mapping`] (composition), [`spec`] (names), [`batch`]
-//! (slices, threads, f32, degrees, unit vectors).
+//! # Layers
+//!
+//! Each module uses only modules of the layers before its own in this list (none of its own
+//! layer, none after it), so every arrow points down and there is no import cycle;
+//! crates/sds/tests/layers.rs checks it from the sources:
+//!
+//! 1. [`fastmath`]: the elementary functions (inlined sin, cos, atan2, hypot...), the ground floor.
+//! 2. [`real`], [`eft`]: the scalar types (`f64`, [`real::Fast`], [`Dual2`]); error-free sums
+//!    and products.
+//! 3. [`domain`], [`elliptic`]: the closed disc and square; the lemniscatic elliptic functions.
+//! 4. [`disc_square`], [`sphere_disc`]: the mappings, one per file.
+//! 5. [`layout`]: the quincuncial arrangement and its tiling of the plane, the aspect.
+//! 6. [`mapping`]: composition into sphere, hemisphere, disc and quincuncial maps.
+//! 7. [`spec`]: the names (parsing, listing, descriptions).
+//! 8. [`batch`]: the slice kernels (threads, f32, degrees, unit vectors, SIMD).
+//! 9. [`analysis`]: Tissot's indicatrix (its slices run on batch's chunks).
+//!
+//! Image reprojection is a crate of its own above this one (crates/sds-raster).
 
 pub mod analysis;
 pub mod batch;
 pub mod disc_square;
 pub mod domain;
 pub mod eft;
-pub mod fastmath;
 pub mod elliptic;
+pub mod fastmath;
 pub mod layout;
 pub mod mapping;
-pub mod raster;
 pub mod real;
 pub mod spec;
 pub mod sphere_disc;

@@ -16,7 +16,16 @@
 //! Ties go by value, not by sign bit (-0 counts as non-negative), so every point of the diamond
 //! folds into the square. (The published code's `x*y >= 0` test sends x = 0, y < 0 to (1 - y, 1),
 //! outside the square.) The south pole, the diamond's centre, folds to the corner (1, 1).
+//!
+//! Seams and kinks of the layout: each edge of the square is glued to itself by a half turn
+//! about its midpoint (the two halves of an edge stand for the same equator points), so the
+//! layout tiles the plane ([`tile_quincuncial`], the paper's Figure 5) and a map read across an
+//! edge continues without a jump. Inside the square the map is continuous but its derivatives
+//! jump on the equator |x| + |y| = 1 (the diamond's edge, where the fold turns) and on the axes
+//! x = 0, y = 0 (the images of the hemisphere square's diagonals, the seams of the piecewise
+//! disc -> square methods).
 
+use crate::domain::clamp_square;
 use crate::real::Real;
 
 /// The hemisphere square (sx, sy) rotated and scaled into the inner diamond.
@@ -49,6 +58,38 @@ pub fn fold<T: Real>(x: T, y: T) -> (T, T) {
     (T::cst(sx) - y.scale(p), T::cst(sy) - x.scale(p))
 }
 
+/// Continue a point of the plane outside the quincuncial square [-1, 1]^2 to the point of the
+/// map that it stands for (the paper's Figure 5): the layout tiles the plane with copies of the
+/// square, the copy centred at (2i, 2j) being the map itself when i + j is even and the map
+/// rotated by 180 degrees when i + j is odd. So the upper-left and lower-right quarters of the
+/// 2 x 2 tiling [-1, 3] x [-3, 1] are the original map, the other two rotated by 180 degrees.
+///
+/// Derivation from the fold ([`fold`]): the square's edge x = 1 holds, for y >= 0, the southern
+/// diamond's points (1 - y, 0) (quadrant I's fold) and for y < 0 the points (1 + y, 0) (quadrant
+/// IV's). Leaving the square at (1 + d, y), y > 0, quadrant I's fold continued gives the southern
+/// diamond point (1 - y, -d), which lies in quadrant IV and folds to (1 - d, -y): the half turn
+/// about the edge's midpoint (1, 0). The same holds at every edge; two half turns about (1, 0)
+/// and (0, 1) compose to the translation (-2, 2), which gives the lattice above.
+///
+/// Points of the closed square are returned unchanged; a point on a tile's edge gets one of its
+/// two images (they stand for the same sphere point); NaN and inf give NaN.
+#[inline]
+pub fn tile_quincuncial<T: Real>(x: T, y: T) -> (T, T) {
+    let (xv, yv) = (x.value(), y.value());
+    if xv.abs() <= 1.0 && yv.abs() <= 1.0 {
+        return (x, y);
+    }
+    if !(xv.is_finite() && yv.is_finite()) {
+        return (T::nan(), T::nan());
+    }
+    let i = (xv * 0.5).round();
+    let j = (yv * 0.5).round();
+    let (ci, cj) = (T::cst(2.0 * i), T::cst(2.0 * j));
+    let (a, b) = if (i + j).rem_euclid(2.0) == 0.0 { (x - ci, y - cj) } else { (ci - x, cj - y) };
+    // Rounding in 2i - x cannot leave [-1, 1] for |x| < 2^52, but keep the contract exact.
+    clamp_square(a, b)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -63,5 +104,46 @@ mod tests {
         }
         assert_eq!(fold(0.0, 0.0), (1.0, 1.0));
         assert_eq!(fold(0.0, -0.5), (0.5, -1.0));
+    }
+
+    #[test]
+    fn tiling_matches_figure_5_and_is_continuous_across_every_edge() {
+        // Upper-left and lower-right quarters of the 2 x 2 tiling are the map, the others turned.
+        let close = |(a, b): (f64, f64), (c, d): (f64, f64)| (a - c).abs() < 1e-15 && (b - d).abs() < 1e-15;
+        assert_eq!(tile_quincuncial(0.3, 0.4), (0.3, 0.4));
+        assert!(close(tile_quincuncial(2.25, 0.5), (-0.25, -0.5)));
+        assert!(close(tile_quincuncial(0.25, -1.5), (-0.25, -0.5)));
+        assert!(close(tile_quincuncial(2.25, -1.5), (0.25, 0.5)));
+        assert!(close(tile_quincuncial(4.25, 0.5), (0.25, 0.5)));
+        assert!(close(tile_quincuncial(-1.75, 2.5), (0.25, 0.5)));
+        assert!(tile_quincuncial(f64::NAN, 0.0).0.is_nan());
+        assert!(tile_quincuncial(f64::INFINITY, 0.0).0.is_nan());
+        let m = crate::spec::parse("quincuncial/lambert/shirley").unwrap();
+        let unit = |lon: f64, lat: f64| [lat.cos() * lon.cos(), lat.cos() * lon.sin(), lat.sin()];
+        let eps = 1e-9;
+        // Crossing points on the edges of several tiles, in both directions.
+        let mut worst: f64 = 0.0;
+        for k in 1..40 {
+            let t = -1.0 + 2.0 * k as f64 / 40.0;
+            for &(x, y, dx, dy) in &[
+                (1.0, t, 1.0, 0.0),
+                (-1.0, t, 1.0, 0.0),
+                (t, 1.0, 0.0, 1.0),
+                (t, -1.0, 0.0, 1.0),
+                (3.0, t + 2.0, 1.0, 0.0),
+                (t - 2.0, -3.0, 0.0, 1.0),
+                (5.0, t - 4.0, 1.0, 0.0),
+            ] {
+                let (a, b) = tile_quincuncial(x - eps * dx, y - eps * dy);
+                let (c, d) = tile_quincuncial(x + eps * dx, y + eps * dy);
+                let (lon1, lat1) = m.inverse(a, b);
+                let (lon2, lat2) = m.inverse(c, d);
+                let (p1, p2) = (unit(lon1, lat1), unit(lon2, lat2));
+                let dist = ((p1[0] - p2[0]).powi(2) + (p1[1] - p2[1]).powi(2) + (p1[2] - p2[2]).powi(2)).sqrt();
+                worst = worst.max(dist);
+                assert!(dist < 1e-6, "({x} {y}): {a} {b} -> {lon1} {lat1} vs {c} {d} -> {lon2} {lat2}");
+            }
+        }
+        assert!(worst > 0.0);
     }
 }
