@@ -24,7 +24,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sds import cli
+from sds import _cli_common, cli
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -374,7 +374,7 @@ class _Reader(io.RawIOBase):
 
 
 def _filter(data: bytes, k_in=2, step=None, chunk=None):
-    """Run cli.filter_points on `data` with a stand-in mapping; (output bytes, error or None)."""
+    """Run filter_points (_cli_common.py) on `data` with a stand-in mapping; (output bytes, error or None)."""
 
     def compute(*cols):
         # two outputs that expose every input bit: a linear map of the columns
@@ -382,17 +382,17 @@ def _filter(data: bytes, k_in=2, step=None, chunk=None):
             return sum(cols), cols[0] - 2.0 * cols[-1]
 
     out = io.BytesIO()
-    old = cli.CHUNK_BYTES
+    old = _cli_common.CHUNK_BYTES
     if chunk:
-        cli.CHUNK_BYTES = chunk
+        _cli_common.CHUNK_BYTES = chunk
     try:
         stdin = _Reader(data, step or len(data) + 1)
-        cli.filter_points(k_in, 2, compute, "two numbers", stdin=stdin, stdout=out)
+        _cli_common.filter_points(k_in, 2, compute, "two numbers", stdin=stdin, stdout=out)
         err = None
-    except cli.UsageError as exc:
+    except _cli_common.UsageError as exc:
         err = str(exc)
     finally:
-        cli.CHUNK_BYTES = old
+        _cli_common.CHUNK_BYTES = old
     return out.getvalue(), err
 
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""atheris (libFuzzer for Python) target: the CLI's point-stream parser, ``sds.cli.filter_points``.
+"""atheris (libFuzzer for Python) target: the CLI's point-stream parser, ``filter_points``
+(python/sds/_cli_common.py, which every sub-command shares).
 
-Why atheris and not a Rust target: the line parser that users run is Python (python/sds/cli.py:
+Why atheris and not a Rust target: the line parser that users run is Python (python/sds/_cli_common.py:
 numpy's loadtxt as a fast path for plain numeric blocks, a per-line regex parser otherwise, Rust
 only for formatting the output rows). A Rust re-implementation fuzzed with cargo-fuzz would test
 code that nobody runs; atheris fuzzes the code itself, with coverage feedback from the Python
@@ -32,7 +33,7 @@ import warnings
 import atheris
 
 with atheris.instrument_imports(include=["sds"]):
-    from sds import cli
+    from sds import _cli_common as cli  # filter_points, CHUNK_BYTES, UsageError
 
 import numpy as np
 

@@ -11,7 +11,7 @@ import json
 import math
 import sys
 
-from .cli import SPHERE_SIDES, EXIT_OK, Arg, UsageError, _binary, _mapping, command, filter_points
+from ._cli_common import SPHERE_SIDES, EXIT_OK, Arg, UsageError, _binary, _mapping, command, filter_points
 
 # The --points columns after a b D_A D_I (DESIGN.md: "further columns after them").
 POINT_COLUMNS = ("a", "b", "D_A", "D_I", "h", "k", "theta_prime_deg", "s", "omega_deg")

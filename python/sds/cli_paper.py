@@ -8,7 +8,7 @@ import os
 import sys
 import time
 
-from .cli import Arg, EXIT_OK, UsageError, _mapping, command
+from ._cli_common import Arg, EXIT_OK, UsageError, _mapping, command
 
 
 def _need_pillow(what: str):

@@ -12,7 +12,7 @@ import os
 import re
 import sys
 
-from .cli import EXIT_OK, Arg, UsageError, command
+from ._cli_common import EXIT_OK, Arg, UsageError, command
 
 _SIZE_RE = re.compile(r"\s*(\d+)\s*(?:[xX]\s*(\d+)\s*)?")
 
