@@ -19,17 +19,22 @@
 //! 2. [`real`], [`eft`]: the scalar types (`f64`, [`real::Fast`], [`Dual2`]); error-free sums
 //!    and products.
 //! 3. [`domain`], [`elliptic`]: the closed disc and square; the lemniscatic elliptic functions.
-//! 4. [`disc_square`], [`sphere_disc`]: the mappings, one per file.
-//! 5. [`layout`]: the quincuncial arrangement and its tiling of the plane, the aspect.
-//! 6. [`mapping`]: composition into sphere, hemisphere, disc and quincuncial maps.
-//! 7. [`spec`]: the names (parsing, listing, descriptions).
-//! 8. [`batch`]: the slice kernels (threads, f32, degrees, unit vectors, SIMD).
-//! 9. [`analysis`]: Tissot's indicatrix (its slices run on batch's chunks).
+//! 4. [`disc_square`]: the disc <-> square methods, one per file, and their catalogue rows.
+//! 5. [`sphere_disc`]: the sphere <-> disc projections, one per file, and their catalogue rows
+//!    (a row names the method of the paper's Table 3, hence the layer above [`disc_square`]).
+//! 6. [`layout`]: the quincuncial arrangement, its seams and its tiling of the plane, the aspect.
+//! 7. [`mapping`]: composition into sphere, hemisphere, disc and quincuncial maps.
+//! 8. [`catalogue`]: the rows of the methods, projections and layout families, and what a
+//!    mapping's rows say of it (properties, singular points, kinks, seams).
+//! 9. [`spec`]: the names (parsing, listing, descriptions), from the catalogue.
+//! 10. [`batch`]: the slice kernels (threads, f32, degrees, unit vectors, SIMD).
+//! 11. [`analysis`]: Tissot's indicatrix (its slices run on batch's chunks).
 //!
 //! Image reprojection is a crate of its own above this one (crates/sds-raster).
 
 pub mod analysis;
 pub mod batch;
+pub mod catalogue;
 pub mod disc_square;
 pub mod domain;
 pub mod eft;
