@@ -107,6 +107,8 @@ class FamilyRow:
     domain: str
     kinks: str
     seams: str
+    #: whether the square map continues past its edges, tiling the plane (``sds.tile_quincuncial``)
+    tiles_plane: bool
     #: the family's canonical specs, in the order of ``sds.list_mappings()``
     specs: Tuple[str, ...]
 

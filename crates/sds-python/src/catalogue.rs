@@ -26,6 +26,7 @@ fn family<'py>(py: Python<'py>, f: &FamilyRow) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("domain", f.domain.name())?;
     d.set_item("kinks", format!("{:?}", f.kinks).to_lowercase())?;
     d.set_item("seams", f.seams)?;
+    d.set_item("tiles_plane", f.tiles_plane)?;
     d.set_item("specs", f.canonical_specs())?;
     Ok(d)
 }

@@ -168,7 +168,7 @@ pub struct Options {
     /// and interpolated if it passes, else mapped at every pixel; so are spans that hold the
     /// domain's edge (a point with no value). A jump (the longitude wrap, a seam, a pole) fails
     /// the checks, and no span or half is interpolated across the target's known kinks
-    /// (`Space::kinks_on_row`: the quincuncial equator and axes, a square's diagonals). The
+    /// (`Space::kinks_on_row`, from the catalogue: the quincuncial equator and axes, a piecewise method's diagonals). The
     /// checks bound every cubic (the worst cubic exceeds its largest quarter-point deviation from
     /// the chord by 9.4 %, from the parabola by 3 %), so where the coordinates are smooth at the
     /// scale of a span the error is at most `max_error`. Measured on the coordinates (job.rs's

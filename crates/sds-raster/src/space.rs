@@ -7,7 +7,7 @@
 use core::f64::consts::{FRAC_PI_2, PI};
 use std::borrow::Cow;
 
-use sds::mapping::{Domain, Layout, Mapping};
+use sds::mapping::{Domain, Mapping};
 use sds::real::Real;
 
 use crate::{Image, RasterError, Sample};
@@ -77,9 +77,11 @@ impl Space {
         matches!(self, Space::Map(m) if m.domain() == Domain::Hemisphere)
     }
 
-    /// Is it Peirce's quincuncial layout (which tiles the plane)?
+    /// Is it a map that tiles the plane (Peirce's quincuncial layout: the catalogue's
+    /// [`sds::catalogue::FamilyRow::tiles_plane`]), so that a source read past its edges continues
+    /// into the next copy?
     pub fn is_quincuncial(&self) -> bool {
-        matches!(self, Space::Map(m) if matches!(m.layout, Layout::Quincuncial(..)))
+        matches!(self, Space::Map(m) if m.tiles_plane())
     }
 
     /// A map point (equirect: lon, lat in radians) -> the point it stands for; NaN outside.

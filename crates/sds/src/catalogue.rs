@@ -59,6 +59,12 @@ pub struct FamilyRow {
     pub kinks: Kinks,
     /// Where the map has seams (a point of the sphere with two images on the map), in words.
     pub seams: &'static str,
+    /// Does the square map continue past its edges, tiling the plane? Each edge of the square is
+    /// glued to itself by a half turn about its midpoint, so the copies of the map at (2i, 2j)
+    /// (turned by 180 degrees when i + j is odd) join without a jump: the paper's Figure 5,
+    /// [`crate::layout::quincuncial::tile_quincuncial`]. The raster reads a source map across its
+    /// edges this way, and `sds.reproject(..., tiles=N)` draws the tiling.
+    pub tiles_plane: bool,
 }
 
 /// The layout families, in the order of the canonical specs.
@@ -75,6 +81,7 @@ pub const FAMILIES: [FamilyRow; 4] = [
         domain: Domain::Disc,
         kinks: Kinks::MethodDiagonals,
         seams: "none",
+        tiles_plane: false,
     },
     FamilyRow {
         name: "hemisphere",
@@ -88,6 +95,7 @@ pub const FAMILIES: [FamilyRow; 4] = [
         domain: Domain::Hemisphere,
         kinks: Kinks::MethodDiagonals,
         seams: "none",
+        tiles_plane: false,
     },
     FamilyRow {
         name: "sphere",
@@ -101,6 +109,7 @@ pub const FAMILIES: [FamilyRow; 4] = [
         domain: Domain::Sphere,
         kinks: Kinks::MethodDiagonals,
         seams: "the rim (disc) or the border (square) is the opposite pole",
+        tiles_plane: false,
     },
     FamilyRow {
         name: "quincuncial",
@@ -115,6 +124,7 @@ pub const FAMILIES: [FamilyRow; 4] = [
         kinks: Kinks::Quincuncial,
         seams: "each edge of the square is folded at its midpoint: a southern point on an edge has \
                 two images, mirror images across the midpoint; the south pole is every corner",
+        tiles_plane: true,
     },
 ];
 
@@ -248,6 +258,12 @@ impl Mapping {
         out
     }
 
+    /// Does the map continue past the square's edges by tiling the plane ([`FamilyRow::tiles_plane`],
+    /// [`crate::layout::quincuncial::tile_quincuncial`])?
+    pub fn tiles_plane(&self) -> bool {
+        self.layout.family().tiles_plane
+    }
+
     /// The map's kinks on the row y of the map (map coordinates): x positions where the map is
     /// not smooth along the row (see [`Kinks`]), into `out`; returns how many (0 to 3).
     pub fn kinks_on_row(&self, y: f64, out: &mut [f64; 3]) -> usize {
@@ -290,6 +306,37 @@ mod tests {
                 assert_eq!(m.domain(), f.domain, "{s}");
             }
         }
+    }
+
+    #[test]
+    fn a_family_that_tiles_the_plane_continues_across_every_edge() {
+        // Every canonical spec (and the oblique and south options) of a tiles_plane family: two
+        // points 2e-9 apart across an edge of the square, read through the tiling, are two
+        // points of the sphere 1e-6 apart at most (a jump would be of order 1).
+        use crate::layout::quincuncial::tile_quincuncial;
+        let unit = |(lon, lat): (f64, f64)| [lat.cos() * lon.cos(), lat.cos() * lon.sin(), lat.sin()];
+        let mut checked = 0;
+        for f in FAMILIES.iter().filter(|f| f.tiles_plane) {
+            let specs = f.canonical_specs().into_iter().chain(OPTION_SPECS.iter().filter(|s| s.starts_with(f.name)).map(|s| s.to_string()));
+            for s in specs {
+                let m = crate::parse(&s).unwrap();
+                assert!(m.tiles_plane() && m.codomain() == Domain::Square, "{s}");
+                for k in 1..20 {
+                    let t = -1.0 + 2.0 * k as f64 / 20.0 + 1e-3;
+                    for (x, y, dx, dy) in [(1.0, t, 1.0, 0.0), (-1.0, t, 1.0, 0.0), (t, 1.0, 0.0, 1.0), (t, -1.0, 0.0, 1.0), (3.0, t - 2.0, 1.0, 0.0)] {
+                        let e = 1e-9;
+                        let (a, b) = tile_quincuncial(x - e * dx, y - e * dy);
+                        let (c, d) = tile_quincuncial(x + e * dx, y + e * dy);
+                        let (p, q) = (unit(m.inverse(a, b)), unit(m.inverse(c, d)));
+                        let dist = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+                        assert!(dist < 1e-6, "{s}: ({x}, {y}): {dist}");
+                    }
+                }
+                checked += 1;
+            }
+            assert!(f.seams.contains("edge"), "{}: its seams are the edges it is glued along", f.name);
+        }
+        assert!(checked >= 5, "{checked}");
     }
 
     #[test]
