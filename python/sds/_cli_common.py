@@ -4,7 +4,7 @@ point streams (``filter_points``). cli.py holds the entry point and the point co
 sub-command modules (cli_analysis.py, cli_paper.py, cli_reproject.py) import only this module, so
 no module imports a half-loaded cli.py.
 
-Stream format (binding; docs/cli.md):
+Stream format (binding, from docs/conventions.md section 9; docs/cli.md):
 - input: one point a line; the first two numbers (three with ``--xyz`` on the sphere side) are
   separated by a run of spaces/tabs or by one comma (with optional spaces around it);
 - lines that are blank or whose first non-blank character is ``#`` are copied to the output (trailing
@@ -91,13 +91,14 @@ def command(name, *, summary, description, examples=(), arguments=()):
 
     return register
 
+
 def _mapping(spec: str):
-    """``sds.Mapping(spec)``, with the API's ValueError (which lists what is valid) as a usage error."""
+    """``sds.Mapping(spec)``, with the API's SpecError (which lists what is valid) as a usage error."""
     import sds
 
     try:
         return sds.Mapping(spec)
-    except ValueError as exc:
+    except sds.SpecError as exc:
         # the API's "Mapping: " prefix names the Python function, not what the user typed
         message = str(exc).strip().removeprefix("Mapping: ") or f"{spec!r} is not a valid mapping spec."
         if message[-1:].isalnum():

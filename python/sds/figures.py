@@ -6,7 +6,7 @@ index.html. Every mapping goes through the library (:class:`sds.Mapping`, :func:
 :func:`sds.tissot`, :func:`sds.reproject`); nothing here re-implements a mapping. The globe view
 of Figure 1 is an orthographic *view* of the sphere (a picture, not one of the paper's mappings).
 
-Orientation (DESIGN.md): the north pole is at the centre of the disc and of the quincuncial
+Orientation (docs/conventions.md, section 3): the north pole is at the centre of the disc and of the quincuncial
 square, longitude 0 points down, 90 E to the right; image row 0 is the top of the map (y = +1).
 """
 
@@ -23,7 +23,8 @@ import numpy as np
 
 from ._api import Mapping
 from ._catalogue import catalogue
-from .analysis import analyze, tissot
+from .analysis import analyze, beta_sweep, tissot
+from .raster import reproject
 from . import colormaps as cm
 from . import vector as vec
 
@@ -55,7 +56,6 @@ PEIRCE = f"quincuncial/{_CAT.conformal().name}/{_CAT.conformal().table3_method}"
 FIGURE2 = _CAT.paper_specs["figure2"]
 MIXTURE = _CAT.parametrised().name
 BETAS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
-EARTH_RADIUS_M = 6371000.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -138,47 +138,14 @@ def _bilinear_equirect(img: np.ndarray, lon_deg: np.ndarray, lat_deg: np.ndarray
     return top * (1 - ty) + bot * ty
 
 
-def _reproject_numpy(img: np.ndarray, spec: str, size: int, ss: int = 2) -> np.ndarray:
-    """A stand-in for :func:`sds.reproject` while it is not there: inverse map of a supersampled
-    pixel grid, bilinear lookups, box average. RGBA uint8 with alpha = domain coverage."""
-    m = Mapping(spec)
-    x, y = vec.pixel_grid(size, ss)
-    lon, lat = m.inverse(x, y, degrees=True)
-    ok = np.isfinite(lon) & np.isfinite(lat)
-    rgb = _bilinear_equirect(img, lon, lat) * ok[..., None]
-    n = size
-    rgb = rgb.reshape(n, ss, n, ss, 3).sum(axis=(1, 3))
-    cov = ok.reshape(n, ss, n, ss).sum(axis=(1, 3)).astype(np.float64)
-    out = np.zeros((n, n, 4), np.uint8)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out[..., :3] = np.clip(np.where(cov[..., None] > 0, rgb / cov[..., None], 0), 0, 255).round().astype(np.uint8)
-    out[..., 3] = np.round(cov / (ss * ss) * 255).astype(np.uint8)
-    return out
-
-
 def reproject_world(spec: str, size: int, img: Optional[np.ndarray] = None, *, tiles: int = 1) -> np.ndarray:
     """An equirectangular image (default: the embedded Blue Marble) in the map of ``spec``, as a
-    size x size RGBA uint8 array (transparent outside the map's domain). Uses
-    :func:`sds.reproject` (antialiased filter) when the package has it."""
+    size x size RGBA uint8 array (transparent outside the map's domain), by :func:`sds.reproject`
+    with the antialiased filter."""
     if img is None:
         img = world_image()
-    try:
-        from . import raster  # noqa: F401
-
-        fn = getattr(raster, "reproject")
-    except Exception:
-        fn = None
-    if fn is not None:
-        kw = dict(to=spec, from_="equirect", size=size, filter="antialiased", add_alpha=True)
-        if tiles != 1:
-            kw["tiles"] = tiles
-        out = np.asarray(fn(img, **kw))
-        if out.ndim == 3 and out.shape[2] == 3:
-            dom, _ = vec.coverage(spec, out.shape[0], None)
-            out = np.dstack([out, np.round(dom * 255).astype(np.uint8)])
-        return out
-    out = _reproject_numpy(img, spec, size)
-    return _tile_numpy(out) if tiles == 2 else out
+    return np.asarray(reproject(img, to=spec, from_="equirect", size=size, filter="antialiased", add_alpha=True,
+                                tiles=tiles))
 
 
 def field_images(spec: str, size: int) -> Tuple[np.ndarray, np.ndarray, "object"]:
@@ -446,7 +413,7 @@ def make_table1(ctx: Context) -> Table:
         "isotropy distortion D_I over the square (colour maps of Figure 6; white is 1). Radial stretching and "
         "Shirley's map keep D_A bounded (Shirley's is equal-area: white), squircle, elliptical and conformal let it "
         "grow without bound in the corners; the conformal map has D_I = 1 everywhere. Radial stretching follows "
-        "the corrected formulas (DESIGN.md: the printed signs in quadrants II and IV are wrong).",
+        "the corrected formulas (docs/mappings.md: the printed signs in quadrants II and IV are wrong).",
         [METHOD_NAMES[M] for M in METHODS],
         [("Test shape", shape_row), ("D_A", da_row), ("D_I", di_row)],
         html=f'<p class="note">The test shape on the disc, before mapping:</p><img class="small" src="t1-disc-shape.svg" width="150" alt="test shape on the disc">',
@@ -538,7 +505,7 @@ def _tint(img: np.ndarray, q: np.ndarray, strength: float = 0.45) -> np.ndarray:
 
 def _rotated_quadrant(sx: np.ndarray, sy: np.ndarray) -> np.ndarray:
     """The quadrant (0..3 for I..IV) of a square point after the layout's rotation by -45 degrees,
-    (x, y) = ((sx + sy)/2, (sy - sx)/2), with DESIGN.md's ties (to the non-negative side)."""
+    (x, y) = ((sx + sy)/2, (sy - sx)/2), with the ties of docs/conventions.md, section 4 (to the non-negative side)."""
     x, y = 0.5 * (sx + sy), 0.5 * (sy - sx)
     return np.where(x >= 0, np.where(y >= 0, 0, 3), np.where(y >= 0, 1, 2))
 
@@ -547,7 +514,7 @@ def make_figure4(ctx: Context) -> Figure:
     """The arrangement of two squares (north R1, south R2) into the quincuncial square.
 
     R1 and R2 are the squares the layout starts from: each hemisphere projected with lon + 45
-    degrees (DESIGN.md) and mapped to the square. For R1 that is the spec ``hemisphere/P/M,lon0=-45``;
+    degrees (docs/conventions.md, section 4) and mapped to the square. For R1 that is the spec ``hemisphere/P/M,lon0=-45``;
     the mirrored south view (center=south) takes no lon0, so R2 is ``hemisphere/P/M,center=south``
     drawn from the Blue Marble turned by 45 degrees of longitude. R2's quadrants (after the
     rotation: the four triangles between its diagonals) are tinted; the arrangement is tinted by
@@ -707,28 +674,8 @@ def make_figure6(ctx: Context) -> Figure:
 
 
 def _beta_sweep_numbers(betas: Sequence[float], grid: int) -> List[dict]:
-    """Mean and p95 of D_A and D_I of hemisphere/mixture,beta=B; from sds.precision's sweep if
-    the package has one, else from sds.analyze."""
-    try:
-        from . import precision  # noqa: F401
-
-        sweep = getattr(precision, "beta_sweep", None)
-    except Exception:
-        sweep = None
-    rows = []
-    if sweep is not None:
-        try:
-            res = sweep(betas=list(betas), grid=grid)
-            for r in res:
-                rows.append(dict(r))
-            if rows and all("beta" in r for r in rows):
-                return rows
-        except Exception:
-            rows = []
-    for b in betas:
-        a = analyze(f"hemisphere/{MIXTURE},beta={b:g}", grid=grid)
-        rows.append({"beta": b, "D_A": a.summary["D_A"], "D_I": a.summary["D_I"]})
-    return rows
+    """Mean and p95 of D_A and D_I of hemisphere/mixture,beta=B (:func:`sds.analysis.beta_sweep`)."""
+    return beta_sweep(betas=list(betas), grid=grid)
 
 
 def _line_chart_svg(xs, series: List[Tuple[str, List[float], str]], *, width=560, height=300,

@@ -15,7 +15,7 @@ hemisphere or the disc):
 
 Distances: on the sphere the great-circle angle (radians on the unit sphere, by the haversine
 formula, exact for tiny distances, longitude-blind at the poles); on the disc the Euclidean
-distance. ``*_m`` values are on a sphere or disc of radius 6,371,000 m (DESIGN.md).
+distance. ``*_m`` values are on a sphere or disc of radius 6,371,000 m (docs/conventions.md, section 7).
 
 A point whose round trip gives NaN counts as an infinite error (never silently dropped).
 Everything is vectorised: three or two batch calls of the Rust kernels per start domain.
@@ -29,7 +29,7 @@ from typing import Dict, List, Optional, Union
 
 import numpy as np
 
-from ._api import Mapping, list_mappings
+from ._api import Mapping, _mapping, list_mappings
 from ._catalogue import catalogue
 from .analysis import beta_sweep  # noqa: F401  (the mixture's beta sweep lives in sds.analysis)
 
@@ -45,10 +45,6 @@ FLOOR_M = 1e-6
 # (0.2 m at d = 3e-8): no algorithm does better with f64 map coordinates. Outside this cap
 # (0.03 rad, 191 km on Earth) every such layout meets the floor; results report both.
 OPPOSITE_POLE_CAP_RAD = 0.03
-
-
-def _mapping(spec: Union[str, Mapping]) -> Mapping:
-    return spec if isinstance(spec, Mapping) else Mapping(spec)
 
 
 def _method(m: Mapping) -> Optional[str]:
