@@ -23,7 +23,7 @@
 //! ```
 //!
 //! The constants below are the one definition: the generic code ([`snap_disc`], [`snap_square`],
-//! [`snap_lat`]) and the slice kernels (crate::batch, which send the points between the closed
+//! [`snap_lat`]) and the slice kernels (which send the points between the closed
 //! domain and the slack line to the generic code) use them.
 
 use crate::real::Real;

@@ -24,7 +24,7 @@
 //! conditioning, not 1e-8. The methods' forms taking (g, e) are `disc_to_square_near_corner` in
 //! disc_square/{squircle,elliptical,conformal}.rs.
 //!
-//! The slice kernels (crate::batch) flag every point with [`near_corner`] for these methods to
+//! The slice kernels flag every point with [`near_corner`] for these methods to
 //! the generic code, so that they give its bits there too.
 
 use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, SQRT_2};
