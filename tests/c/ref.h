@@ -43,7 +43,7 @@ typedef struct {
     size_t n;
 } golden_set;
 
-static void *ref_alloc(size_t bytes) {
+static inline void *ref_alloc(size_t bytes) {
     void *p = malloc(bytes ? bytes : 1);
     if (!p) {
         fprintf(stderr, "out of memory\n");
@@ -52,7 +52,7 @@ static void *ref_alloc(size_t bytes) {
     return p;
 }
 
-static void *ref_realloc(void *p, size_t bytes) {
+static inline void *ref_realloc(void *p, size_t bytes) {
     p = realloc(p, bytes);
     if (!p) {
         fprintf(stderr, "out of memory\n");
@@ -61,13 +61,13 @@ static void *ref_realloc(void *p, size_t bytes) {
     return p;
 }
 
-static void *ref_grow(void *p, size_t *cap, size_t need, size_t size) {
+static inline void *ref_grow(void *p, size_t *cap, size_t need, size_t size) {
     if (need <= *cap) return p;
     *cap = need * 2 + 16;
     return ref_realloc(p, *cap * size);
 }
 
-static char *ref_slurp(const char *path) {
+static inline char *ref_slurp(const char *path) {
     FILE *f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "cannot open %s\n", path);
@@ -86,7 +86,7 @@ static char *ref_slurp(const char *path) {
     return text;
 }
 
-static ref_file ref_read(const char *path) {
+static inline ref_file ref_read(const char *path) {
     ref_file r = {NULL, 0};
     size_t cap = 0, vcap = 0;
     char *text = ref_slurp(path);
@@ -135,31 +135,31 @@ static ref_file ref_read(const char *path) {
 }
 
 /* The i-th section with this tag (NULL past the end). */
-static const ref_section *ref_nth(const ref_file *r, char tag, size_t i) {
+static inline const ref_section *ref_nth(const ref_file *r, char tag, size_t i) {
     for (size_t k = 0; k < r->n; k++)
         if (r->s[k].tag == tag && i-- == 0) return &r->s[k];
     return NULL;
 }
 
-static size_t ref_count(const ref_file *r, char tag) {
+static inline size_t ref_count(const ref_file *r, char tag) {
     size_t c = 0;
     for (size_t k = 0; k < r->n; k++) c += r->s[k].tag == tag;
     return c;
 }
 
-static double ref_f64(uint64_t bits) {
+static inline double ref_f64(uint64_t bits) {
     double x;
     memcpy(&x, &bits, sizeof x);
     return x;
 }
 
-static uint64_t ref_bits(double x) {
+static inline uint64_t ref_bits(double x) {
     uint64_t b;
     memcpy(&b, &x, sizeof b);
     return b;
 }
 
-static float ref_f32(uint64_t bits) {
+static inline float ref_f32(uint64_t bits) {
     uint32_t b = (uint32_t)bits;
     float x;
     memcpy(&x, &b, sizeof x);
@@ -167,17 +167,17 @@ static float ref_f32(uint64_t bits) {
 }
 
 /* Same bits, or both NaN (a NaN's payload is no part of the contract). */
-static int same64(double got, uint64_t want) {
+static inline int same64(double got, uint64_t want) {
     return ref_bits(got) == want || (isnan(got) && isnan(ref_f64(want)));
 }
 
-static int same32(float got, uint64_t want) {
+static inline int same32(float got, uint64_t want) {
     uint32_t b;
     memcpy(&b, &got, sizeof b);
     return b == (uint32_t)want || (isnan(got) && isnan(ref_f32(want)));
 }
 
-static void golden_read_file(golden_set *g, size_t *cap, const char *path) {
+static inline void golden_read_file(golden_set *g, size_t *cap, const char *path) {
     char *text = ref_slurp(path);
     char *line = text;
     golden_block *cur = NULL;
@@ -245,7 +245,7 @@ static void golden_read_file(golden_set *g, size_t *cap, const char *path) {
 }
 
 /* What the called direction returns: 's' sphere, 'd' disc, 'q' square. */
-static char golden_output_kind(const golden_block *b) {
+static inline char golden_output_kind(const golden_block *b) {
     char path[256];
     strcpy(path, b->spec);
     char *comma = strchr(path, ',');
@@ -258,7 +258,7 @@ static char golden_output_kind(const golden_block *b) {
 }
 
 /* The error of got against expected: great-circle distance for sphere points, else max |d|. */
-static double golden_distance(char kind, double g1, double g2, double e1, double e2) {
+static inline double golden_distance(char kind, double g1, double g2, double e1, double e2) {
     if (kind == 's') {
         double u[3] = {cos(g2) * cos(g1), cos(g2) * sin(g1), sin(g2)};
         double v[3] = {cos(e2) * cos(e1), cos(e2) * sin(e1), sin(e2)};
@@ -268,14 +268,14 @@ static double golden_distance(char kind, double g1, double g2, double e1, double
     return fmax(fabs(g1 - e1), fabs(g2 - e2));
 }
 
-static int golden_in_target(char kind, double g1, double g2) {
+static inline int golden_in_target(char kind, double g1, double g2) {
     if (kind == 'd') return g1 * g1 + g2 * g2 <= 1.0;
     if (kind == 'q') return fabs(g1) <= 1.0 && fabs(g2) <= 1.0;
     return fabs(g2) <= M_PI / 2 && fabs(g1) <= M_PI;
 }
 
 /* Is (g1, g2) right for point i of the block, by the rules of tests/test_golden.py? */
-static int golden_ok(const golden_block *b, size_t i, double g1, double g2) {
+static inline int golden_ok(const golden_block *b, size_t i, double g1, double g2) {
     char kind = golden_output_kind(b);
     if (!strcmp(b->kind, "out-of-domain")) return isnan(g1) && isnan(g2);
     if (!strcmp(b->kind, "huge-lon")) return isfinite(g1) && isfinite(g2) && golden_in_target(kind, g1, g2);
@@ -294,7 +294,7 @@ static int golden_ok(const golden_block *b, size_t i, double g1, double g2) {
     return 1;
 }
 
-static golden_set golden_read(int nfiles, char **files) {
+static inline golden_set golden_read(int nfiles, char **files) {
     golden_set g = {NULL, 0};
     size_t cap = 0;
     for (int k = 0; k < nfiles; k++) golden_read_file(&g, &cap, files[k]);
