@@ -183,6 +183,54 @@ static void test_golden(const ref_file *r, const golden_set *gs) {
     }
 }
 
+/* Every spec of the catalogue (and the extra ones): forward and inverse at points in and outside
+ * the domain, NaN and infinities, one point and arrays (interleaved, on this thread, and plain on
+ * the pool), against the core's bits; NaN out for what is outside, never an error. */
+static void test_every_mapping(const ref_file *r) {
+    size_t covered = 0;
+    for (size_t i = 0; i < ref_count(r, 'L'); i++) {
+        const char *name = ref_nth(r, 'L', i)->field[0];
+        int seen[2] = {0, 0};
+        for (size_t k = 0; k < ref_count(r, 'M'); k++) seen[0] |= !strcmp(ref_nth(r, 'M', k)->field[0], name);
+        for (size_t k = 0; k < ref_count(r, 'I'); k++) seen[1] |= !strcmp(ref_nth(r, 'I', k)->field[0], name);
+        covered += seen[0] && seen[1];
+    }
+    CHECK(covered == ref_count(r, 'L') && covered > 0, "every catalogue spec: %zu of %zu have forward and inverse points", covered, ref_count(r, 'L'));
+    for (int dir = 0; dir < 2; dir++) {
+        char tag = dir ? 'I' : 'M';
+        batch64 run = dir ? sds_inverse_f64 : sds_forward_f64;
+        for (size_t k = 0; k < ref_count(r, tag); k++) {
+            const ref_section *s = ref_nth(r, tag, k);
+            sds_mapping *m = must_parse(s->field[0]);
+            size_t n = s->n;
+            double *ab = (double *)ref_alloc(2 * n * sizeof(double)), *xy = (double *)ref_alloc(2 * n * sizeof(double));
+            double *x = (double *)ref_alloc(n * sizeof(double)), *y = (double *)ref_alloc(n * sizeof(double));
+            long wrong = 0;
+            for (size_t i = 0; i < n; i++) {
+                const uint64_t *row = s->v + i * 6;
+                ab[2 * i] = ref_f64(row[0]), ab[2 * i + 1] = ref_f64(row[1]);
+                double p, q;
+                int rc = dir ? sds_inverse(m, ab[2 * i], ab[2 * i + 1], &p, &q) : sds_forward(m, ab[2 * i], ab[2 * i + 1], &p, &q);
+                wrong += rc != SDS_OK || !same64(p, row[2]) || !same64(q, row[3]);
+            }
+            CHECK(!wrong, "%s %s, one point: %ld of %zu differ from the core", s->field[0], dir ? "inverse" : "forward", wrong, n);
+            CHECK(run(m, n, ab, 2, ab + 1, 2, xy, 2, xy + 1, 2, SDS_SERIAL) == SDS_OK, "%s: interleaved batch", s->field[0]);
+            for (size_t i = 0; i < n; i++) x[i] = ab[2 * i], y[i] = ab[2 * i + 1];
+            CHECK(run(m, n, x, 1, y, 1, x, 1, y, 1, 0) == SDS_OK, "%s: plain batch in place", s->field[0]);
+            wrong = 0;
+            for (size_t i = 0; i < n; i++) {
+                const uint64_t *row = s->v + i * 6;
+                wrong += !same64(xy[2 * i], row[4]) || !same64(xy[2 * i + 1], row[5]) || !same64(x[i], row[4]) || !same64(y[i], row[5]);
+                /* a non-finite input never gives a finite output */
+                if (!isfinite(ab[2 * i]) || !isfinite(ab[2 * i + 1])) wrong += !isnan(x[i]) || !isnan(y[i]);
+            }
+            CHECK(!wrong, "%s %s, arrays: %ld of %zu differ from the core (or are not NaN for NaN/inf input)", s->field[0], dir ? "inverse" : "forward", wrong, n);
+            free(ab), free(xy), free(x), free(y);
+            sds_free(m);
+        }
+    }
+}
+
 static void test_xyz(const ref_file *r) {
     for (size_t k = 0; k < ref_count(r, 'X'); k++) {
         const ref_section *s = ref_nth(r, 'X', k);
@@ -361,6 +409,7 @@ int main(int argc, char **argv) {
     test_specs(&r);
     test_bad_specs(&r);
     test_golden(&r, &g);
+    test_every_mapping(&r);
     test_xyz(&r);
     test_tissot(&r);
     test_errors_and_nan();

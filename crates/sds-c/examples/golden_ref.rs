@@ -12,6 +12,9 @@
 //!               (xyz_to_lonlat + Mapping::forward) and forward_xyz_f64
 //! Y  SPEC  N    then N lines "x y sx sy sz bx by bz": inverse to unit vectors, both ways
 //! T  SPEC  N    then N lines "a b t0 .. t8": Tissot (Mapping::tissot) in radians
+//! M  SPEC  N    then N lines "a b sx sy bx by": forward at points in and outside the domain,
+//!               NaN and infinities (Mapping::forward, then forward_f64), for every spec
+//! I  SPEC  N    then N lines "x y sa sb ba bb": the same for the inverse
 //! ```
 //!
 //! Numbers are the hex of their bits (16 digits for f64, 8 for f32), so nothing is lost.
@@ -100,6 +103,29 @@ fn main() {
                 let (lon, lat) = m.inverse(pa[i], pb[i]);
                 let (sx, sy, sz) = sds::batch::lonlat_to_xyz(lon, lat);
                 writeln!(w, "{} {} {} {} {} {} {} {}", h(pa[i]), h(pb[i]), h(sx), h(sy), h(sz), h(ox[i]), h(oy[i]), h(oz[i])).unwrap();
+            }
+        }
+        // Forward and inverse of every spec: points in and outside both domains, the awkward ones
+        let spherical = m.domain().is_spherical();
+        let mut fwd: Vec<[f64; 2]> = (0..60)
+            .map(|_| if spherical { [unit() * 3.3, unit() * 1.7] } else { [unit() * 1.1, unit() * 1.1] })
+            .collect();
+        fwd.extend([[0.0, 0.0], [-0.0, 0.0], [f64::NAN, 0.0], [0.0, f64::NAN], [f64::INFINITY, 0.0], [0.0, f64::NEG_INFINITY], [1e300, 0.5], [0.5, 1e-300]]);
+        if spherical {
+            fwd.extend([[0.3, core::f64::consts::FRAC_PI_2], [0.3, -core::f64::consts::FRAC_PI_2], [core::f64::consts::PI, 0.0], [-core::f64::consts::PI, 0.1]]);
+        } else {
+            fwd.extend([[1.0, 0.0], [0.0, -1.0], [std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2]]);
+        }
+        let mut inv: Vec<[f64; 2]> = (0..60).map(|_| [unit() * 1.1, unit() * 1.1]).collect();
+        inv.extend([[0.0, 0.0], [1.0, 1.0], [-1.0, 0.0], [0.0, -1.0], [1.0 + 1e-15, 0.0], [f64::NAN, 0.0], [0.0, f64::INFINITY], [-1e300, 0.0]]);
+        for (tag, pts, forward) in [("M", &fwd, true), ("I", &inv, false)] {
+            let (a, b): (Vec<f64>, Vec<f64>) = (pts.iter().map(|t| t[0]).collect(), pts.iter().map(|t| t[1]).collect());
+            let (mut x, mut y) = (vec![0.0; pts.len()], vec![0.0; pts.len()]);
+            if forward { m.forward_f64(&a, &b, &mut x, &mut y, false) } else { m.inverse_f64(&a, &b, &mut x, &mut y, false) }.unwrap();
+            writeln!(w, "{tag}\t{spec}\t{}", pts.len()).unwrap();
+            for i in 0..pts.len() {
+                let (sx, sy) = if forward { m.forward(a[i], b[i]) } else { m.inverse(a[i], b[i]) };
+                writeln!(w, "{} {} {} {} {} {}", h(a[i]), h(b[i]), h(sx), h(sy), h(x[i]), h(y[i])).unwrap();
             }
         }
         // Tissot at points of the domain (and outside it), poles included for the sphere
