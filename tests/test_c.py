@@ -113,3 +113,33 @@ def cmake_build(prefix, tmp_path_factory):
 @pytest.mark.parametrize("program", ["test_c", "test_cpp", "test_c_static"])
 def test_through_cmake(cmake_build, ref, program):
     check_program(os.path.join(cmake_build, program), ref)
+
+
+def doc_example():
+    """The C block of docs/c.md (its complete example)."""
+    with open(os.path.join(ROOT, "docs", "c.md")) as f:
+        text = f.read()
+    start = text.index("```c\n") + len("```c\n")
+    return text[start:text.index("```", start)]
+
+
+def test_docs_example(prefix, tmp_path):
+    """docs/c.md's example, compiled as the doc says (pkg-config, the shared library) and run:
+    the whole square is the image of the sphere, so no pixel may fall outside the map, and the
+    PGM it writes has the size it prints."""
+    need("gcc")
+    source = tmp_path / "equirect_to_square.c"
+    source.write_text(doc_example())
+    exe = str(tmp_path / "equirect_to_square")
+    flags = pkg_config(prefix, "--cflags", "--libs")
+    run(["gcc", "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-o", exe, str(source)] + flags
+        + ["-Wl,-rpath," + os.path.join(prefix, "lib"), "-lm"])
+    p = subprocess.run([exe], cwd=str(tmp_path), capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == "wrote square.pgm: 512 x 512, 0 pixels outside the map", p.stdout
+    data = (tmp_path / "square.pgm").read_bytes()
+    header = b"P5\n512 512\n255\n"
+    assert data.startswith(header) and len(data) == len(header) + 512 * 512
+    pixels = data[len(header):]
+    # the graticule is there (white lines) and the grey fill too: the source was sampled
+    assert pixels.count(255) > 1000 and pixels.count(90) > 100000
