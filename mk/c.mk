@@ -40,3 +40,6 @@ test-c: setup
 
 bench-c: setup
 	$(PY) bench/c/bench_c.py --out docs/BENCHMARKS-c.md
+
+# `make bench` runs the C benchmark too (its table is docs/BENCHMARKS-c.md).
+bench: bench-c

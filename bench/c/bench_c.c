@@ -1,6 +1,6 @@
 /* `make bench-c`, the C side: the workloads of bench/c/workloads.txt through the installed C
  * library (linked as a C program links it: pkg-config, the shared library). Prints one line per
- * workload: KIND SPEC DIRECTION N NS_PER_POINT (the best of several runs). Single-threaded: run
+ * workload: KIND SPEC DIRECTION N NS_PER_POINT (the best of several runs, in CPU time). Single-threaded: run
  * with RAYON_NUM_THREADS=1 (bench_c.py does), as the Rust side. */
 #include <sds.h>
 
@@ -10,9 +10,11 @@
 #include <string.h>
 #include <time.h>
 
+/* The process's CPU time (every thread's, the pool's included): preemption on a shared machine
+ * does not inflate it, as it does wall time. bench_rust.rs reads the same clock. */
 static double now(void) {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 

@@ -2,10 +2,27 @@
 //! calls (Mapping::forward / inverse for one point; forward_f64 / inverse_f64 / forward_f32 /
 //! inverse_f32 on plain slices for the batch kinds, strided ones included: the kernel the C API
 //! must keep up with). Prints what bench/c/bench_c.c prints, the same points, the same timing
-//! (the best of several runs). Run with RAYON_NUM_THREADS=1 (bench_c.py does).
+//! (the best of several runs, in the process's CPU time). Run with RAYON_NUM_THREADS=1 (bench_c.py does).
 
 use std::hint::black_box;
-use std::time::Instant;
+
+/// The process's CPU time in seconds (every thread's, the pool's included), the clock
+/// bench_c.c reads: preemption on a shared machine does not inflate it, as it does wall time.
+fn now() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, t: *mut Timespec) -> i32;
+    }
+    const CLOCK_PROCESS_CPUTIME_ID: i32 = 2; // Linux
+    let mut t = Timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: a valid pointer to a timespec of the C layout (64-bit Linux)
+    unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+    t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64
+}
 
 use sds::Domain;
 
@@ -40,7 +57,7 @@ fn main() {
         let (mut best, mut spent) = (f64::INFINITY, 0.0);
         let mut rep = 0;
         while rep < 1000 && (rep < 5 || spent < budget) {
-            let t0 = Instant::now();
+            let t0 = now();
             match kind {
                 "one" => {
                     let m = black_box(&m);
@@ -60,7 +77,7 @@ fn main() {
                 _ => panic!("unknown kind {kind}"),
             }
             black_box((&x, &y, &x32, &y32));
-            let t = t0.elapsed().as_secs_f64();
+            let t = now() - t0;
             spent += t;
             best = best.min(t);
             rep += 1;

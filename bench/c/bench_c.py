@@ -1,0 +1,123 @@
+"""`make bench-c` (and part of `make bench`): the C API against the Rust calls it wraps, in one run.
+
+Installs the C library into target/bench-c/prefix (make install-c), builds bench/c/bench_c.c
+against the installed header and shared library as a C program links it (pkg-config, -O2), and
+runs it and crates/sds-c/examples/bench_rust.rs over the same workloads (bench/c/workloads.txt:
+the same points, the same timing rule, best of several runs), single-threaded
+(RAYON_NUM_THREADS=1), in interleaved rounds (Rust, C, Rust, C, ...; the best of each side is
+kept). Writes one table, the two columns side by side, with issue 14's targets: one point under
+15 ns over the Rust scalar call; batch calls within 5 % of the Rust kernels, strided input too.
+
+    python bench/c/bench_c.py [--out docs/BENCHMARKS-c.md] [--rounds 3] [--budget 0.3]
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+WORK = os.path.join(ROOT, "target", "bench-c")
+WORKLOADS = os.path.join(ROOT, "bench", "c", "workloads.txt")
+
+WHAT = {
+    "one": "one point per call, N calls",
+    "plain": "one batch call, plain arrays",
+    "serial": "one batch call, plain arrays, SDS_SERIAL",
+    "strided": "one batch call, interleaved (x, y) in and out (C); plain arrays (Rust: the kernel)",
+    "plain32": "float arrays, plain",
+    "strided32": "float arrays, interleaved (C); plain (Rust)",
+}
+
+NOTE = ("Strided rows go through the copy into per-thread blocks of 4096 points and back (crates/sds-c/src/lib.rs, `run`); where they miss the 5 % target, that copy is the difference: a de-interleaving fast path for stride 2 is not written yet.")
+
+
+def sh(cmd, env=None, **kw):
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env, **kw)
+    if p.returncode != 0:
+        sys.exit("%s failed:\n%s\n%s" % (" ".join(cmd), p.stdout[-3000:], p.stderr[-3000:]))
+    return p.stdout
+
+
+def cpu():
+    out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout if shutil.which("lscpu") else ""
+    info = {}
+    for line in out.splitlines():
+        k, _, v = line.partition(":")
+        info[k.strip()] = v.strip()
+    flags = info.get("Flags", "").split()
+    simd = " ".join(f for f in ("avx2", "fma", "avx512f") if f in flags)
+    fam = info.get("CPU family", "?")
+    return "%s (family %s; %s; %s CPUs)" % (info.get("Model name", "unknown CPU"), fam, simd or "no AVX", info.get("CPU(s)", "?"))
+
+
+def parse(text):
+    rows = {}
+    for line in text.splitlines():
+        kind, spec, direction, n, ns = line.split()
+        rows[(kind, spec, direction, int(n))] = float(ns)
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", help="write the table here (markdown)")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--budget", type=float, default=0.3, help="seconds per workload and round")
+    args = ap.parse_args()
+
+    prefix = os.path.join(WORK, "prefix")
+    sh(["make", "-s", "install-c", "PREFIX=" + prefix])
+    sh(["cargo", "build", "--release", "--quiet", "-p", "sds-c", "--example", "bench_rust"])
+    env = dict(os.environ, PKG_CONFIG_PATH=os.path.join(prefix, "lib", "pkgconfig"), RAYON_NUM_THREADS="1")
+    flags = sh(["pkg-config", "--cflags", "--libs", "sds"], env=env).split()
+    exe_c = os.path.join(WORK, "bench_c")
+    cc = os.environ.get("CC", "cc")
+    sh([cc, "-std=c11", "-O2", "-D_GNU_SOURCE", "-o", exe_c, os.path.join(ROOT, "bench", "c", "bench_c.c")]
+       + flags + ["-Wl,-rpath," + os.path.join(prefix, "lib"), "-lm"], env=env)
+    exe_rust = os.path.join(ROOT, "target", "release", "examples", "bench_rust")
+
+    best_c, best_rust = {}, {}
+    for r in range(args.rounds):
+        for exe, best in ((exe_rust, best_rust), (exe_c, best_c)):
+            for key, ns in parse(sh([exe, WORKLOADS, str(args.budget)], env=env)).items():
+                best[key] = min(ns, best.get(key, float("inf")))
+        print("round %d of %d done" % (r + 1, args.rounds), file=sys.stderr)
+
+    lines = [
+        "# The C library against the Rust core",
+        "",
+        "Made by `make bench-c` (also part of `make bench`; `bench/c/bench_c.py`). Each row is one workload of",
+        "`bench/c/workloads.txt`, timed in one run by `bench/c/bench_c.c` (the installed C library,",
+        "linked through pkg-config, gcc -O2) and by `crates/sds-c/examples/bench_rust.rs` (the core's",
+        "calls that the C functions wrap): the same points, single-threaded (RAYON_NUM_THREADS=1), the",
+        "best of %d interleaved rounds of at least %.1f s or 5 runs each, in the process's CPU time" % (args.rounds, args.budget),
+        "(CLOCK_PROCESS_CPUTIME_ID, every thread's: preemption on a shared machine does not inflate it, as it",
+        "does wall time; cache sharing with other processes still can). N points per run; ns per point. Issue 14's targets: one point through C under 15 ns over the Rust scalar call;",
+        "batch calls within 5 % of the Rust kernels, strided input too (the Rust side of a strided row",
+        "is the kernel on plain arrays: what the C call must keep up with).",
+        "",
+        "CPU: %s." % cpu(),
+        "",
+        "| kind | spec | direction | N | C ns/pt | Rust ns/pt | C − Rust ns | C / Rust | target | met |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for key in best_c:
+        kind, spec, direction, n = key
+        c, rust = best_c[key], best_rust[key]
+        if kind == "one":
+            target, met = "< 15 ns over", c - rust < 15
+        else:
+            target, met = "<= 1.05", c / rust <= 1.05
+        lines.append("| %s | `%s` | %s | %d | %.2f | %.2f | %+.2f | %.3f | %s | %s |"
+                     % (kind, spec, direction, n, c, rust, c - rust, c / rust, target, "yes" if met else "no"))
+    lines += ["", "Kinds: " + "; ".join("`%s` %s" % kv for kv in WHAT.items()) + ".", "", NOTE]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if args.out:
+        with open(os.path.join(ROOT, args.out) if not os.path.isabs(args.out) else args.out, "w") as f:
+            f.write(text)
+
+
+if __name__ == "__main__":
+    main()
