@@ -38,7 +38,7 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._api import Mapping
+from ._api import Mapping, _mapping
 
 __all__ = [
     "World",
@@ -114,13 +114,15 @@ class World:
 
 def load_world(data: Union[str, os.PathLike, None] = None) -> World:
     """Load vector data: ``None`` or ``'110m'`` (embedded Natural Earth countries 1:110m),
-    ``'50m'``, ``'land-110m'``, ``'land-50m'``, or a path to a GeoJSON or TopoJSON file."""
+    ``'50m'``, ``'land-110m'``, ``'land-50m'``, or a path to a GeoJSON or TopoJSON file.
+    FileNotFoundError for a path that is not there (PermissionError and the like for one that
+    cannot be read), ValueError for a file that is not GeoJSON or TopoJSON."""
     key = "110m" if data is None else str(data)
     if key in EMBEDDED:
         return _load_cached(str(data_path(EMBEDDED[key])), key)
     path = Path(key)
     if not path.exists():
-        raise ValueError(
+        raise FileNotFoundError(
             f"no such data file: {key} (give a GeoJSON or TopoJSON file, or one of the embedded "
             f"sets: {', '.join(EMBEDDED)})"
         )
@@ -132,7 +134,9 @@ def _load_cached(path: str, name: str) -> World:
     try:
         with open(path, "r", encoding="utf-8") as f:
             doc = json.load(f)
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+    except OSError as exc:  # the file cannot be read: the same kind (PermissionError, ...), a sentence
+        raise type(exc)(f"cannot read {path}: {(exc.strerror or str(exc)).lower()}") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ValueError(f"cannot read {path} as GeoJSON or TopoJSON: {exc}") from None
     if not isinstance(doc, dict) or "type" not in doc:
         raise ValueError(f"{path} is not GeoJSON or TopoJSON (no 'type' member)")
@@ -411,7 +415,7 @@ def project_lines(
     """Project lon/lat polylines (degrees) with ``mapping`` onto a ``size`` pixel map: densified
     until straight to ``tol_px`` pixels, cut at the map's discontinuities and at its domain's rim.
     Returns polylines in map coordinates (x, y), each at least two points."""
-    m = mapping if isinstance(mapping, Mapping) else Mapping(mapping)
+    m = _mapping(mapping)
     if m.domain == "disc":
         raise ValueError(f"{m.spec} maps the disc, not the sphere: it has no world map")
     tol = tol_px * 2.0 / size
@@ -515,7 +519,7 @@ def _box(a: np.ndarray, ss: int) -> np.ndarray:
 
 def coverage(mapping: Union[str, Mapping], size: int, world: Optional[World] = None, ss: int = 2):
     """Per pixel: the fraction inside the map's domain and the fraction that is land (0..1)."""
-    m = mapping if isinstance(mapping, Mapping) else Mapping(mapping)
+    m = _mapping(mapping)
     x, y = pixel_grid(size, ss)
     lon, lat = m.inverse(x, y, degrees=True)
     inside = np.isfinite(lon) & np.isfinite(lat)
@@ -738,7 +742,7 @@ def tissot_ellipses(
     """
     from .analysis import tissot
 
-    m = mapping if isinstance(mapping, Mapping) else Mapping(mapping)
+    m = _mapping(mapping)
     if lats is None:
         lats = np.arange(-90.0 + step, 90.0, step)
     lons = np.arange(-180.0 + step / 2, 180.0, step)
@@ -786,7 +790,7 @@ def draw_map(
     """A world map of ``spec``: ocean and land fill (or ``raster``, an RGB(A) image already in the
     map's projection, ``size`` x ``size``), coastlines, borders, a graticule every
     ``graticule_step`` degrees (None: none) and optionally Tissot's indicatrices."""
-    m = spec if isinstance(spec, Mapping) else Mapping(spec)
+    m = _mapping(spec)
     if m.domain == "disc":
         raise ValueError(f"{m.spec} maps the disc, not the sphere: choose a hemisphere/, sphere/ or quincuncial/ spec")
     st = dict(STYLE, **(style or {}))
