@@ -27,7 +27,7 @@ $(BUILD_STAMP): $(DEPS_STAMP) $(RUST_SOURCES)
 test: setup test-rust test-python test-docs
 
 test-rust:
-	cargo test --quiet -p sphere-disc-square -p sphere-disc-square-raster -p sphere-disc-square-image
+	cargo test --quiet -p sphere-disc-square -p sphere-disc-square-raster -p sphere-disc-square-image -p sphere-disc-square-c
 
 test-python: setup
 	$(PY) -m pytest -q
