@@ -72,6 +72,8 @@ class ProjectionRow:
     hemisphere_scale: float
     #: whole sphere: r'(pi) = 0, the inverse is ill-conditioned next to the rim
     flat_at_far_pole: bool
+    #: hemisphere: r'(pi/2) = 0, the inverse is ill-conditioned next to the rim (the equator)
+    flat_at_rim: bool
     #: the method the paper's Table 3 pairs it with in the quincuncial layout
     table3_method: str
     parameter: Optional[Parameter]

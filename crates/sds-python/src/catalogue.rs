@@ -62,6 +62,7 @@ pub fn _catalogue(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             d.set_item("whole_sphere", r.whole_sphere)?;
             d.set_item("hemisphere_scale", r.hemisphere_scale)?;
             d.set_item("flat_at_far_pole", r.flat_at_far_pole)?;
+            d.set_item("flat_at_rim", r.flat_at_rim)?;
             d.set_item("table3_method", r.table3_method.name())?;
             match r.parameter {
                 Some(p) => {

@@ -361,7 +361,7 @@ impl Mapping {
         if !(x.v.is_finite() && y.v.is_finite()) {
             return Jac::Nan;
         }
-        let (x, y) = if dead_row(&x, &y) {
+        let (x, y) = if dead_row(&x, &y) && !self.on_flat_rim(lon, lat) {
             // On the rim: see `dead_row`. Step 1e-15 rad towards the centre-frame pole.
             let l = lat + RIM_STEP.copysign(if lat == 0.0 { 1.0 } else { lat });
             let (x2, y2) = self.forward(Dual2::var0(lon), Dual2::var1(l));
@@ -374,13 +374,27 @@ impl Mapping {
     }
 }
 
+impl Mapping {
+    /// Is (lon, lat) on a flat hemisphere rim (the catalogue's `flat_at_rim`: the orthographic
+    /// equator of the centre frame, where dr/dtheta = 0)? There the zero determinant is the
+    /// map's own (b = 0, D_I infinite), not the clamp's.
+    fn on_flat_rim(&self, lon: f64, lat: f64) -> bool {
+        match self.layout {
+            Layout::Hemisphere(p, _) | Layout::Quincuncial(p, _) if p.row().flat_at_rim => {
+                matches!(self.forward_centre(lon, lat, 0.0), Some((_, l)) if l == 0.0)
+            }
+            _ => false,
+        }
+    }
+}
+
 /// Work-around for the border clamp of the mapping code (crate::domain::clamp_unit): where
 /// rounding puts a coordinate a hair past the square's edge it is replaced by the constant +-1,
 /// which drops its derivative (also inside the quincuncial layout, where the hemisphere's square
 /// is turned afterwards). A Jacobian whose determinant is exactly zero at a point of the domain
 /// is that (no mapping here is singular that way except at the opposite pole of the whole-sphere
-/// layouts, which is handled before): the derivative is then taken a hair inside, which changes
-/// it by about 1e-15 relatively.
+/// layouts, which is handled before, and a flat hemisphere rim, see `Mapping::on_flat_rim`): the
+/// derivative is then taken a hair inside, which changes it by about 1e-15 relatively.
 fn dead_row(x: &Dual2, y: &Dual2) -> bool {
     x.d[0] * y.d[1] - x.d[1] * y.d[0] == 0.0
 }
@@ -391,13 +405,8 @@ const RIM_STEP: f64 = 1e-15;
 /// The opposite pole of sphere/PROJECTION[/METHOD], approached along meridian `lon`: its rim
 /// point is (sin lon, -cos lon), the rim tangent (cos lon, sin lon).
 fn far_pole(proj: Projection, method: Option<Method>, lon: f64) -> Jac {
-    // r'(pi): Lambert sin(theta/2) -> 0, harmonic mean tan(theta/4) -> 1/2, equidistant 1/pi.
-    let dr = match proj {
-        Projection::Lambert => 0.0,
-        Projection::HarmonicMean => 0.5,
-        Projection::Equidistant => 1.0 / PI,
-        Projection::Stereographic | Projection::Mixture { .. } => return Jac::Nan,
-    };
+    // r'(pi), the catalogue's (e.g. Lambert sin(theta/2) -> 0, equidistant theta/pi -> 1/pi)
+    let Some(dr) = proj.row().far_pole_slope else { return Jac::Nan };
     let (s, c) = lon.sin_cos();
     if let Some(m) = method {
         if near_corner(m, s, -c) {

@@ -132,8 +132,13 @@ impl Mapping {
             Layout::Hemisphere(p, m) => {
                 let Some((u, v)) = from_map(a, b, m) else { return nan };
                 let (r, lon) = disc_to_polar(u, v);
-                let r = rim_exact(r, a, b, m);
-                (lon, latitude_of(p.hemisphere_colatitude(r)))
+                let theta = if m.is_some() && on_square_border(a, b) {
+                    // the square's border is the rim, exactly (see rim_exact)
+                    p.hemisphere_colatitude(rim_exact(r, a, b, m))
+                } else {
+                    p.hemisphere_colatitude_of_point(u, v, r)
+                };
+                (lon, latitude_of(theta))
             }
             Layout::Sphere(p, m) => {
                 let Some((u, v)) = from_map(a, b, m) else { return nan };
@@ -141,10 +146,8 @@ impl Mapping {
                 let theta = if m.is_some() && on_square_border(a, b) {
                     // the square's border is the opposite pole, exactly (see rim_exact)
                     p.sphere_colatitude(rim_exact(r, a, b, m))
-                } else if let Projection::Lambert = p {
-                    crate::sphere_disc::lambert::colatitude_of_point(u, v, r)
                 } else {
-                    p.sphere_colatitude(r)
+                    p.sphere_colatitude_of_point(u, v, r)
                 };
                 (lon, latitude_of(clamp_colatitude(theta)))
             }
@@ -157,7 +160,14 @@ impl Mapping {
                 let (sx, sy) = diamond_to_square(x, y);
                 let (sx, sy) = clamp_square(sx, sy);
                 let (u, v) = m.square_to_disc(sx, sy);
-                let (lon, lat) = disc_to_hemisphere(p, u, v);
+                let (lon, lat) = if p.row().flat_at_rim && on_square_border(sx, sy) {
+                    // the equator, exactly: a flat rim would turn the disc point's rounding
+                    // into ~1e-8 rad of latitude (see rim_exact)
+                    let (_, lon) = disc_to_polar(u, v);
+                    (lon, latitude_of(p.hemisphere_colatitude(T::cst(1.0))))
+                } else {
+                    disc_to_hemisphere(p, u, v)
+                };
                 (lon - T::cst(FRAC_PI_4), if north { lat } else { -lat })
             }
         };
@@ -285,7 +295,7 @@ fn on_square_border<T: Real>(a: T, b: T) -> bool {
 /// Northern hemisphere (lat >= 0) -> disc.
 #[inline(always)]
 fn hemisphere_to_disc<T: Real>(p: Projection, lon: T, lat: T) -> (T, T) {
-    let r = p.hemisphere_radius(colatitude_of(lat));
+    let r = p.hemisphere_radius_of_latitude(lat);
     let (u, v) = polar_to_disc(r, lon);
     clamp_disc(u, v)
 }
@@ -294,7 +304,7 @@ fn hemisphere_to_disc<T: Real>(p: Projection, lon: T, lat: T) -> (T, T) {
 #[inline(always)]
 fn disc_to_hemisphere<T: Real>(p: Projection, u: T, v: T) -> (T, T) {
     let (r, lon) = disc_to_polar(u, v);
-    let lat = latitude_of(p.hemisphere_colatitude(r));
+    let lat = latitude_of(p.hemisphere_colatitude_of_point(u, v, r));
     (lon, lat)
 }
 

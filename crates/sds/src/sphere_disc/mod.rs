@@ -12,6 +12,7 @@ pub mod equidistant;
 pub mod harmonic_mean;
 pub mod lambert;
 pub mod mixture;
+pub mod orthographic;
 pub mod stereographic;
 
 use core::f64::consts::{FRAC_PI_2, PI, SQRT_2};
@@ -29,6 +30,7 @@ pub enum Projection {
     /// 0 <= beta <= 1 ([`PROJECTIONS`]' parameter row).
     Mixture { beta: f64 },
     Equidistant,
+    Orthographic,
 }
 
 /// A projection's numeric option (`,NAME=VALUE` in a spec).
@@ -51,7 +53,8 @@ pub struct ProjectionRow {
     pub title: &'static str,
     /// A one-line description for `sds list`.
     pub description: &'static str,
-    /// The section of Lambers 2016 that describes it.
+    /// The section of Lambers 2016 that describes it ("beyond the paper" for the others, whose
+    /// source is in their file's doc).
     pub section: &'static str,
     pub equal_area: bool,
     pub conformal: bool,
@@ -64,6 +67,13 @@ pub struct ProjectionRow {
     /// to the rim is ill-conditioned (a disc point one ulp from the rim stands for a band about
     /// 3e-8 rad wide).
     pub flat_at_far_pole: bool,
+    /// Whole sphere: r'(pi), the radial slope at the rim (the opposite pole), for Tissot's
+    /// indicatrix there; None for the hemisphere-only projections.
+    pub far_pole_slope: Option<f64>,
+    /// Hemisphere: r'(pi/2) = 0, so the rim (the equator of the centre frame) is flat and the
+    /// inverse next to it is ill-conditioned (a disc point one ulp from the rim stands for a
+    /// band about 1.5e-8 rad wide).
+    pub flat_at_rim: bool,
     /// The disc -> square method the paper's Table 3 pairs it with in the quincuncial layout.
     pub table3_method: Method,
     pub parameter: Option<Parameter>,
@@ -74,7 +84,7 @@ pub const DEFAULT_BETA: f64 = 0.4;
 
 /// The catalogue of sphere <-> disc projections, in the paper's order (also that of
 /// [`Projection::ALL`]).
-pub const PROJECTIONS: [ProjectionRow; 5] = [
+pub const PROJECTIONS: [ProjectionRow; 6] = [
     ProjectionRow {
         projection: Projection::Lambert,
         name: "lambert",
@@ -86,6 +96,8 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: true,
         hemisphere_scale: SQRT_2,
         flat_at_far_pole: true,
+        far_pole_slope: Some(0.0),
+        flat_at_rim: false,
         table3_method: Method::Shirley,
         parameter: None,
     },
@@ -100,6 +112,8 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: false,
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
+        far_pole_slope: None,
+        flat_at_rim: false,
         table3_method: Method::Conformal,
         parameter: None,
     },
@@ -114,6 +128,8 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: true,
         hemisphere_scale: 1.0 + SQRT_2, // = 1/(sqrt2 - 1)
         flat_at_far_pole: false,
+        far_pole_slope: Some(0.5),
+        flat_at_rim: false,
         table3_method: Method::Elliptical,
         parameter: None,
     },
@@ -128,6 +144,8 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: false,
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
+        far_pole_slope: None,
+        flat_at_rim: false,
         table3_method: Method::Squircle,
         parameter: Some(Parameter { name: "beta", default: DEFAULT_BETA, min: 0.0, max: 1.0 }),
     },
@@ -142,7 +160,26 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         whole_sphere: true,
         hemisphere_scale: 2.0,
         flat_at_far_pole: false,
+        far_pole_slope: Some(1.0 / PI),
+        flat_at_rim: false,
         table3_method: Method::Elliptical,
+        parameter: None,
+    },
+    ProjectionRow {
+        projection: Projection::Orthographic,
+        name: "orthographic",
+        title: "Orthographic (Malley)",
+        description: "orthographic, hemisphere only; with shirley: cosine-weighted (not in the paper)",
+        section: "beyond the paper",
+        equal_area: false,
+        conformal: false,
+        whole_sphere: false,
+        hemisphere_scale: 1.0,
+        flat_at_far_pole: false,
+        far_pole_slope: None,
+        flat_at_rim: true,
+        // Malley's method: the equal-area square -> disc step makes the samples cosine-weighted
+        table3_method: Method::Shirley,
         parameter: None,
     },
 ];
@@ -167,6 +204,7 @@ impl Projection {
             Projection::HarmonicMean => 2,
             Projection::Mixture { .. } => 3,
             Projection::Equidistant => 4,
+            Projection::Orthographic => 5,
         };
         &PROJECTIONS[i]
     }
@@ -221,6 +259,18 @@ impl Projection {
             Projection::HarmonicMean => harmonic_mean::radius(theta).scale(1.0 + SQRT_2),
             Projection::Mixture { beta } => mixture::radius(theta, beta),
             Projection::Equidistant => theta.scale(2.0 / PI),
+            Projection::Orthographic => orthographic::radius(theta),
+        }
+    }
+
+    /// [`Self::hemisphere_radius`] of the latitude lat = pi/2 - theta (0 <= lat <= pi/2): for a
+    /// projection with a flat rim ([`ProjectionRow::flat_at_rim`]) from lat itself, whose relative
+    /// accuracy next to the rim the colatitude loses; else of [`colatitude_of`]`(lat)`.
+    #[inline]
+    pub fn hemisphere_radius_of_latitude<T: Real>(self, lat: T) -> T {
+        match self {
+            Projection::Orthographic => orthographic::radius_of_latitude(lat),
+            _ => self.hemisphere_radius(colatitude_of(lat)),
         }
     }
 
@@ -233,11 +283,41 @@ impl Projection {
             Projection::HarmonicMean => harmonic_mean::colatitude(r.scale(SQRT_2 - 1.0)),
             Projection::Mixture { beta } => mixture::colatitude(r, beta),
             Projection::Equidistant => r.scale(FRAC_PI_2),
+            Projection::Orthographic => orthographic::colatitude(r),
         };
         if theta.value() > FRAC_PI_2 {
             T::cst(FRAC_PI_2)
         } else {
             theta
+        }
+    }
+
+    /// [`Self::hemisphere_colatitude`] of the disc point (u, v) with r = |(u, v)|: for a
+    /// projection with a flat rim ([`ProjectionRow::flat_at_rim`]) from the exact squares of u
+    /// and v (right to rounding for the exact f64 point), else of r.
+    #[inline]
+    pub fn hemisphere_colatitude_of_point<T: Real>(self, u: T, v: T, r: T) -> T {
+        match self {
+            Projection::Orthographic => {
+                let theta = orthographic::colatitude_of_point(u, v, r);
+                if theta.value() > FRAC_PI_2 {
+                    T::cst(FRAC_PI_2)
+                } else {
+                    theta
+                }
+            }
+            _ => self.hemisphere_colatitude(r),
+        }
+    }
+
+    /// [`Self::sphere_colatitude`] of the disc point (u, v) with r = |(u, v)|: for a projection
+    /// flat at the far pole ([`ProjectionRow::flat_at_far_pole`]) from the exact squares of u and
+    /// v, else of r.
+    #[inline]
+    pub fn sphere_colatitude_of_point<T: Real>(self, u: T, v: T, r: T) -> T {
+        match self {
+            Projection::Lambert => lambert::colatitude_of_point(u, v, r),
+            _ => self.sphere_colatitude(r),
         }
     }
 
@@ -248,7 +328,7 @@ impl Projection {
             Projection::Lambert => lambert::radius(theta),
             Projection::HarmonicMean => harmonic_mean::radius(theta),
             Projection::Equidistant => equidistant::radius(theta),
-            Projection::Stereographic | Projection::Mixture { .. } => T::nan(),
+            Projection::Stereographic | Projection::Mixture { .. } | Projection::Orthographic => T::nan(),
         }
     }
 
@@ -259,7 +339,7 @@ impl Projection {
             Projection::Lambert => lambert::colatitude(r),
             Projection::HarmonicMean => harmonic_mean::colatitude(r),
             Projection::Equidistant => equidistant::colatitude(r),
-            Projection::Stereographic | Projection::Mixture { .. } => T::nan(),
+            Projection::Stereographic | Projection::Mixture { .. } | Projection::Orthographic => T::nan(),
         };
         if theta.value() > PI {
             T::cst(PI)
@@ -326,6 +406,7 @@ mod tests {
             assert_eq!(r.projection.row(), &r);
             assert_eq!(Projection::from_name(r.name), Some(r.projection));
             assert_eq!(r.parameter.is_some(), r.projection.parameter().is_some(), "{}", r.name);
+            assert_eq!(r.far_pole_slope.is_some(), r.whole_sphere, "{}", r.name);
         }
     }
 }
