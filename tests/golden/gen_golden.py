@@ -62,12 +62,14 @@ Inputs are repr(float) (exact round trip), outputs 21 significant digits; sphere
                 lon = 0, +-pi/2, pi, or at the south pole: the point has several images (docs/conventions.md:
                 mirror images across the edge's midpoint; every corner for the south pole); after the
                 per-line tol the alternative images follow as pairs; any listed image is right
-  near-rim      inverse points of whole-sphere Lambert maps whose disc point is within 1e-6 of the
-                rim (the antipode): theta = 2 asin(r) is ill-conditioned in r there, but the input
-                is exact and 1 - r^2 = (1 - u^2) - v^2 can be had to full relative precision, so
-                the tolerance stays 1e-12 for sphere/lambert; for sphere/lambert/METHOD the disc
-                point between the two stages is rounded, and `tol per-line` is
-                max(1e-12, 16 * 2^-52 * 2 / sqrt(1 - r^2)), the conditioning of 2 asin(r)
+  near-rim      inverse points of maps with a flat rim (the oracle's flat_rim: whole-sphere
+                Lambert, whose rim is the antipode, and the orthographic hemisphere) whose disc
+                point is within 1e-6 of the rim: theta = 2 asin(r) (asin(r)) is ill-conditioned in
+                r there, but the input is exact and 1 - r^2 = (1 - u^2) - v^2 can be had to full
+                relative precision, so the tolerance stays 1e-12 for sphere/lambert; for
+                sphere/lambert/METHOD the disc point between the two stages is rounded, and `tol
+                per-line` is max(1e-12, 16 * 2^-52 * |d theta / d r|), the conditioning of
+                2 asin(r) (asin(r))
   near-antipode forward points of rotated (lat0/lon0) whole-sphere maps next to the antipode of
                 the centre: the direction of the image comes from the rotated point's tiny
                 horizontal part, which an f64 rotation gets to ~2^-52 / sin(c) only; `tol
@@ -88,6 +90,7 @@ import os
 import random
 import sys
 import time
+import zlib
 from fractions import Fraction
 
 import mpmath as mp
@@ -505,13 +508,17 @@ def route(S, direction, a, b, tag):
             return 'near-corner', '%s %s' % (line, repr(tol))
         if tol > TOL:
             return 'near-antipode', '%s %s' % (line, repr(tol))
-    if out.rim_gap is not None and S.proj == 'lambert' and 0 < out.rim_gap < mpf('1e-6'):
+    if out.rim_gap is not None and oracle.PROJECTIONS[S.proj].flat_rim and 0 < out.rim_gap < mpf('1e-6'):
         if not S.method:
             return 'near-rim', line
-        # composed: the disc point between the stages is rounded (~2^-52), and
-        # |d theta / d r| = 2 / sqrt(1 - r^2) amplifies that
+        # composed: the disc point between the stages is rounded (~2^-52), and |d theta / d r|
+        # amplifies that (2 / sqrt(1 - r^2) for the whole-sphere Lambert, 1 / sqrt(1 - r^2) for
+        # the orthographic hemisphere)
         r = 1 - out.rim_gap
-        tol = max(TOL, float(NEAR_CORNER_ULPS * EPS * 2 / mp.sqrt(1 - r * r)))
+        hemi = S.layout != 'sphere'
+        slope = abs(mp.diff(lambda t: oracle.colatitude(S.proj, t, hemi, S.beta), r,
+                            h=out.rim_gap / 1000))
+        tol = max(TOL, float(NEAR_CORNER_ULPS * EPS * slope))
         return 'near-rim-composed', '%s %s' % (line, repr(tol))
     if tag == 'signed-zero':
         return tag, line
@@ -693,12 +700,12 @@ def main():
     t0 = time.time()
     self_checks()
     groups = spec_groups()
-    jobs = []
-    seed = 1000
-    for gname, specs in groups.items():
-        for spec, n in specs:
-            seed += 1
-            jobs.append((spec, n, seed))
+    only = sys.argv[1:]  # group names: regenerate only those files
+    if only:
+        groups = {g: specs for g, specs in groups.items() if g in only}
+    # Each spec's points come from a seed of its own name, so that adding a spec (a new mapping's
+    # row) leaves every other block as it was.
+    jobs = [(spec, n, zlib.crc32(spec.encode())) for specs in groups.values() for spec, n in specs]
     workers = int(os.environ.get('GOLDEN_JOBS', os.cpu_count() or 1))
     if workers > 1:
         import multiprocessing

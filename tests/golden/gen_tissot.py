@@ -128,7 +128,8 @@ def indicatrix(E, N, R):
     a, b = Q + Rr, abs(Q - Rr)
     theta = mp.atan2(s, abs(j11 * j12 + j21 * j22))
     omega = 2 * mp.asin((a - b) / (a + b))
-    return [a, b, s / R, a / b, h, k, theta, s, omega]
+    # b = 0 on a flat rim (the orthographic hemisphere's equator): D_I is infinite there
+    return [a, b, s / R, a / b if b != 0 else mp.inf, h, k, theta, s, omega]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -248,12 +249,10 @@ def sphere_points(S, rng):
 
 GROUPS = {
     'disc': ['disc/' + m for m in oracle.METHOD_NAMES],
-    'hemisphere': [
-        'hemisphere/lambert', 'hemisphere/stereographic', 'hemisphere/harmonic-mean',
-        'hemisphere/mixture', 'hemisphere/equidistant',
+    'hemisphere': ['hemisphere/' + p for p in oracle.PROJ_NAMES] + [
         'hemisphere/lambert/shirley', 'hemisphere/stereographic/conformal',
         'hemisphere/equidistant/squircle', 'hemisphere/harmonic-mean/elliptical',
-        'hemisphere/mixture/stretch',
+        'hemisphere/mixture/stretch', 'hemisphere/orthographic/shirley',
     ],
     'sphere': [
         'sphere/lambert', 'sphere/harmonic-mean', 'sphere/equidistant',
@@ -264,6 +263,7 @@ GROUPS = {
         'quincuncial/lambert/shirley', 'quincuncial/stereographic/conformal',
         'quincuncial/mixture/squircle', 'quincuncial/harmonic-mean/elliptical',
         'quincuncial/equidistant/stretch', 'quincuncial/lambert/conformal',
+        'quincuncial/orthographic/shirley',
     ],
     'options': [
         'hemisphere/mixture,beta=0', 'hemisphere/mixture,beta=1', 'hemisphere/mixture/shirley,beta=0.4',
@@ -271,6 +271,7 @@ GROUPS = {
         'quincuncial/lambert/shirley,lat0=48.2,lon0=16.4', 'quincuncial/stereographic/conformal,lat0=48.2,lon0=16.4',
         'hemisphere/stereographic,lat0=-33.9,lon0=151.2',
         'sphere/lambert,lat0=0,lon0=-90', 'hemisphere/equidistant/elliptical,lat0=30,lon0=100',
+        'hemisphere/orthographic,lat0=45,lon0=10',
     ],
 }
 
@@ -291,6 +292,12 @@ def self_check():
     t = indicatrix(E, N, S.area_ratio())
     want = 1 / (2 * mp.cos((mp.pi / 2 - mpf(0.3)) / 2) ** 2)
     assert abs(t[0] - want) < mpf(10) ** -40 and abs(t[3] - 1) < mpf(10) ** -40, t
+    # orthographic (Snyder 1987, eq. 20-7 and 20-8 in the polar aspect): h = cos(theta) = sin(lat),
+    # k = 1, so D_A = h k / R = 2 sin(lat)
+    S = Spec('hemisphere/orthographic')
+    t = indicatrix(*jacobian(S, 0.4, 0.3), S.area_ratio())
+    assert abs(t[4] - mp.sin(mpf(0.3))) < mpf(10) ** -40 and abs(t[5] - 1) < mpf(10) ** -40, t
+    assert abs(t[2] - 2 * mp.sin(mpf(0.3))) < mpf(10) ** -40, t
     S = Spec('hemisphere/lambert/shirley')
     t = indicatrix(*jacobian(S, 0.4, 0.3), S.area_ratio())
     assert abs(t[2] - 1) < mpf(10) ** -40, t

@@ -48,13 +48,14 @@ rounding beyond, which mpmath.diff needs); d2s: (u, v) -> (x, y), s2d: (x, y) ->
 sphere <-> disc (section 3); theta is the colatitude from the map's centre, r the disc radius:
 
   NAME_r(theta, beta), NAME_theta(r, beta)   for NAME in lambert, stereographic, harmonic_mean,
-                                    mixture, equidistant: the whole-sphere radius (for the
+                                    mixture, equidistant, orthographic: the whole-sphere radius (for the
                                     hemisphere-only projections: their hemisphere radius) and its
                                     inverse; beta is the mixture's parameter (ignored elsewhere)
-  PROJECTIONS[name]                 Projection(r, theta, hemi_scale, whole_sphere): hemi_scale()
-                                    is the factor that puts the equator onto the unit circle
-                                    (sqrt 2, 1/(sqrt 2 - 1), 2, or 1), whole_sphere whether
-                                    sphere/NAME exists
+  PROJECTIONS[name]                 Projection(r, theta, hemi_scale, whole_sphere, flat_rim):
+                                    hemi_scale() is the factor that puts the equator onto the unit
+                                    circle (sqrt 2, 1/(sqrt 2 - 1), 2, or 1), whole_sphere whether
+                                    sphere/NAME exists, flat_rim the layout ('sphere' or
+                                    'hemisphere') whose disc rim is flat (r' = 0) or None
   radius(proj, theta, hemi, beta), colatitude(proj, r, hemi, beta)   with the hemisphere scaling
   hemi_scale(proj)
 
@@ -86,7 +87,7 @@ layouts and aspects (section 4 and docs/conventions.md):
   disc_point_to_sphere(S, u, v, south=False)   the sphere point of a disc point (as floats)
   wrap_lon, in_disc_exact, in_disc_f64, in_disc_f32, in_square, f32, finite
   self_check()                      the oracle against independent formulas (Snyder's oblique
-                                    formulas, the real-function form of the complex cn,
+                                    formulas (laea, aeqd, stere, ortho), the real-function form of the complex cn,
                                     conformality, equal area, round trips, the folds)
 """
 import math
@@ -351,16 +352,30 @@ def equidistant_theta(r, beta=None):
     return r * mp.pi
 
 
-Projection = namedtuple('Projection', 'r theta hemi_scale whole_sphere')
+def orthographic_r(theta, beta=None):
+    # Snyder 1987, eq. 20-3 (polar aspect, R = 1): rho = sin(c), c the angular distance
+    return mp.sin(theta)
+
+
+def orthographic_theta(r, beta=None):
+    # Snyder 1987, eq. 20-14: c = asin(rho)
+    return mp.asin(min(mpf(1), r))
+
+
+# flat_rim: the layout ('sphere' or 'hemisphere') whose disc rim is flat, r' = 0 there (the
+# whole-sphere Lambert's opposite pole, the orthographic hemisphere's equator); None if neither.
+Projection = namedtuple('Projection', 'r theta hemi_scale whole_sphere flat_rim', defaults=(None,))
 
 PROJECTIONS = {
-    'lambert': Projection(lambert_r, lambert_theta, sqrt2, whole_sphere=True),
+    'lambert': Projection(lambert_r, lambert_theta, sqrt2, whole_sphere=True, flat_rim='sphere'),
     'stereographic': Projection(stereographic_r, stereographic_theta, lambda: mpf(1),
                                 whole_sphere=False),
     'harmonic-mean': Projection(harmonic_mean_r, harmonic_mean_theta, lambda: 1 / (sqrt2() - 1),
                                 whole_sphere=True),
     'mixture': Projection(mixture_r, mixture_theta, lambda: mpf(1), whole_sphere=False),
     'equidistant': Projection(equidistant_r, equidistant_theta, lambda: mpf(2), whole_sphere=True),
+    'orthographic': Projection(orthographic_r, orthographic_theta, lambda: mpf(1), whole_sphere=False,
+                               flat_rim='hemisphere'),
 }
 PROJ_NAMES = tuple(PROJECTIONS)
 WHOLE_SPHERE_PROJS = tuple(n for n, p in PROJECTIONS.items() if p.whole_sphere)
@@ -647,7 +662,7 @@ class Out:
         self.seam_dist = seam_dist
         self.rot_amp = 1          # (forward, rotated whole sphere) r / sin(c)
         self.antipode_dist = None  # (forward, rotated whole sphere) pi - c
-        self.rim_gap = None       # (inverse, whole sphere) 1 - r of the disc point
+        self.rim_gap = None       # (inverse, whole sphere or flat hemisphere rim) 1 - r of the disc point
 
 
 def forward(S, a, b):
@@ -751,7 +766,7 @@ def inverse(S, a, b, check=True):
         lat = half_pi() if lat > 0 else -half_pi()
     o = Out(lon, lat, pole=pole)
     o.antipode = not hemi and r == 1  # the whole rim is one point: no unique round trip
-    if not hemi:
+    if not hemi or PROJECTIONS[S.proj].flat_rim == 'hemisphere':  # (quincuncial: its hemispheres)
         o.rim_gap = 1 - r
     return o
 
@@ -835,14 +850,16 @@ def self_check():
             ny = mp.cos(p0) * mp.sin(lat) - mp.sin(p0) * mp.cos(lat) * mp.cos(lon - l0)
             cc = mp.acos(cosc)
             kp = {'lambert': mp.sqrt(2 / (1 + cosc)), 'equidistant': cc / mp.sin(cc),
-                  'stereographic': 2 / (1 + cosc)}
-            for proj in ('sphere/lambert', 'sphere/equidistant', 'hemisphere/stereographic'):
+                  'stereographic': 2 / (1 + cosc), 'orthographic': mpf(1)}
+            for proj in ('sphere/lambert', 'sphere/equidistant', 'hemisphere/stereographic',
+                         'hemisphere/orthographic'):
                 S = Spec('%s,lat0=%d,lon0=%d' % (proj, lat0, lon0))
                 o = forward(S, lon, lat)
                 if o is None:
                     assert cosc < 0
                     continue
-                scale = {'lambert': 2, 'equidistant': mp.pi, 'stereographic': 2}[S.proj]
+                scale = {'lambert': 2, 'equidistant': mp.pi, 'stereographic': 2,
+                         'orthographic': 1}[S.proj]
                 k = kp[S.proj]
                 assert abs(o.a * scale - k * ex) + abs(o.b * scale - k * ny) < mpf(10) ** -40, \
                     (S.text, lon, lat)
