@@ -126,7 +126,10 @@ def indicatrix(E, N, R):
     Q = mp.hypot(j11 + j22, j21 - j12) / 2
     Rr = mp.hypot(j11 - j22, j21 + j12) / 2
     a, b = Q + Rr, abs(Q - Rr)
-    theta = mp.atan2(s, abs(j11 * j12 + j21 * j22))
+    # theta' is undefined where a column vanishes (h = 0 on a flat rim; below 1e-40 it is zero
+    # at these 50 digits, mpmath.diff across the quincuncial equator): NaN, as sds says
+    tiny = mpf(10) ** -40
+    theta = mp.atan2(s, abs(j11 * j12 + j21 * j22)) if h > tiny and k > tiny else mp.nan
     omega = 2 * mp.asin((a - b) / (a + b))
     # b = 0 on a flat rim (the orthographic hemisphere's equator): D_I is infinite there
     return [a, b, s / R, a / b if b != 0 else mp.inf, h, k, theta, s, omega]
