@@ -26,6 +26,25 @@ def sphere_distance(lon1, lat1, lon2, lat2):
     return np.linalg.norm(unit_vectors(lon1, lat1) - unit_vectors(lon2, lat2), axis=0)
 
 
+def map_centre(m):
+    """The unit vector of the map's centre (the north pole unless center=south or lat0/lon0)."""
+    opts = dict(o.split("=") for o in m.spec.split(",")[1:])
+    if opts.get("center") == "south":
+        return np.array([0.0, 0.0, -1.0])
+    return unit_vectors(np.radians(float(opts.get("lon0", 0))), np.radians(float(opts.get("lat0", 90))))
+
+
+def flat_rim_sine(m, lon, lat):
+    """For a map whose hemisphere rim is flat (the catalogue's flat_at_rim: r'(pi/2) = 0, the
+    orthographic projection): |sin| of each sphere point's latitude in the centre frame (its
+    distance from that rim); None for every other map. One ulp of the disc radius stands for
+    about 2^-53 / that sine of latitude there."""
+    family, proj, _ = m.parts
+    if proj is None or family not in ("hemisphere", "quincuncial") or not CATALOGUE.projection(proj).flat_at_rim:
+        return None
+    return np.abs(np.einsum("i,ij->j", map_centre(m), unit_vectors(lon, lat)))
+
+
 def point_distance(m, domain, a1, b1, a2, b2):
     if domain in ("hemisphere", "sphere"):
         return sphere_distance(a1, b1, a2, b2)

@@ -5,12 +5,15 @@ import numpy as np
 import pytest
 
 import sds
-from conftest import METHODS
+from conftest import CATALOGUE, METHODS
 
 
 def test_list_and_describe():
     specs = sds.list_mappings()
-    assert len(specs) == len(set(specs)) == 78
+    # disc/M, hemisphere/P[/M], sphere/W[/M] (the whole-sphere projections), quincuncial/P/M
+    m, p = len(CATALOGUE.methods), len(CATALOGUE.projections)
+    w = sum(r.whole_sphere for r in CATALOGUE.projections)
+    assert len(specs) == len(set(specs)) == m + p * (1 + m) + w * (1 + m) + p * m
     assert "quincuncial/stereographic/conformal" in specs and "disc/shirley" in specs
     assert "sphere/stereographic" not in specs
     for s in specs:

@@ -1,5 +1,5 @@
-"""Cross-check against PROJ (pyproj), spherical, R = 1: laea, stere and aeqd agree with our
-sphere projections up to PROJ's radius scale (2, 2 and pi), in the north polar and in oblique
+"""Cross-check against PROJ (pyproj), spherical, R = 1: laea, stere, aeqd and ortho agree with our
+sphere projections up to PROJ's radius scale (2, 2, pi and 1), in the north polar and in oblique
 aspects (our lat0/lon0 are PROJ's +lat_0 +lon_0)."""
 import numpy as np
 import pytest
@@ -8,16 +8,20 @@ import sds
 
 pyproj = pytest.importorskip("pyproj")
 
+# (spec, PROJ string, PROJ's radius scale, lowest cos c of the domain, largest c (degrees) of the
+# inverse comparison: both libraries are ill-conditioned next to a flat rim, the antipode of the
+# whole-sphere maps and the orthographic hemisphere's horizon)
 CASES = [
-    ("sphere/lambert", "+proj=laea +R=1", 2.0, -1.0),
-    ("hemisphere/stereographic", "+proj=stere +R=1 +k_0=1", 2.0, 0.0),
-    ("sphere/equidistant", "+proj=aeqd +R=1", np.pi, -1.0),
+    ("sphere/lambert", "+proj=laea +R=1", 2.0, -1.0, 150),
+    ("hemisphere/stereographic", "+proj=stere +R=1 +k_0=1", 2.0, 0.0, 150),
+    ("sphere/equidistant", "+proj=aeqd +R=1", np.pi, -1.0, 150),
+    ("hemisphere/orthographic", "+proj=ortho +R=1", 1.0, 0.0, 85),
 ]
 
 
 @pytest.mark.parametrize("centre", [(90, 0), (48.2, 16.4), (-33.9, 151.2), (0, -90), (-90, 0)])
-@pytest.mark.parametrize("spec, proj, scale, lowest", CASES)
-def test_agrees_with_proj(spec, proj, scale, lowest, centre):
+@pytest.mark.parametrize("spec, proj, scale, lowest, widest", CASES)
+def test_agrees_with_proj(spec, proj, scale, lowest, widest, centre):
     lat0, lon0 = centre
     ours = sds.Mapping(f"{spec},lat0={lat0},lon0={lon0}")
     theirs = pyproj.Proj(f"{proj} +lat_0={lat0} +lon_0={lon0}")
@@ -35,9 +39,9 @@ def test_agrees_with_proj(spec, proj, scale, lowest, centre):
     err = np.maximum(np.abs(scale * u - x), np.abs(scale * v - y))
     i = int(np.argmax(err))
     assert err[i] < 1e-12, f"{spec} at {centre}: ({lon[i]}, {lat[i]}) ours*{scale} = ({scale*u[i]}, {scale*v[i]}), PROJ ({x[i]}, {y[i]})"
-    # Inverse: both libraries are ill-conditioned next to the antipode of the centre (the rim),
-    # so compare where the angular distance from the centre is below 150 degrees.
-    far = cosc[keep] > np.cos(np.radians(150))
+    # Inverse: both libraries are ill-conditioned next to a flat rim, so compare where the
+    # angular distance from the centre is below `widest` degrees.
+    far = cosc[keep] > np.cos(np.radians(widest))
     lon2, lat2 = ours.inverse(u[far], v[far], degrees=True)
     plon, plat = theirs(x[far], y[far], inverse=True)
     d = np.radians(np.abs(((lon2 - plon) + 180) % 360 - 180)) * np.cos(np.radians(lat2))

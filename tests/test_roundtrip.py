@@ -1,11 +1,17 @@
 """Round trips from every start domain, totality, symmetry and seams, for every spec.
 
 Bounds (radians on the unit sphere, units on the disc and square):
-- 1e-12 everywhere, with two documented exceptions where the map itself is ill-conditioned:
+- 1e-12 everywhere, with three documented exceptions where the map itself is ill-conditioned:
   * whole-sphere Lambert (sphere/lambert...), started from the map next to the disc's rim
     (the opposite pole): dr/dtheta = 0 there, so one ulp of a disc coordinate stands for about
     sqrt(8 * 2^-53) = 3e-8 rad of colatitude; we allow 1e-7 for map points whose disc radius
     exceeds 1 - 1e-6 (this is the representation's limit, not an algorithmic one);
+  * a flat hemisphere rim (the catalogue's flat_at_rim: the orthographic projection, whose
+    dr/dtheta = cos(theta) vanishes on the equator of the centre frame): one ulp of the disc
+    radius stands for about 2^-53 / sin(lat) of latitude there, so started from the domain we
+    allow max(1e-12, min(1e-15 / sin(lat), 1e-7)) (a few ulps of the disc radius, the disc
+    -> square stage included), started from the map 1e-7 within
+    sin(lat) < 1e-3 of that rim (again the representation's limit);
   * the square's singular corners of squircle, elliptical and conformal, started from the
     square: the forward map amplifies a rounding d to about sqrt(d), so within 1e-3 of such a
     corner we allow 1e-7.
@@ -14,7 +20,8 @@ import numpy as np
 import pytest
 
 import sds
-from conftest import CATALOGUE, EVERY_SPEC, METHODS, PROJECTIONS, domain_points, map_points, point_distance
+from conftest import (CATALOGUE, EVERY_SPEC, METHODS, PROJECTIONS, domain_points, flat_rim_sine, map_points,
+                      point_distance)
 
 TOL = 1e-12
 N = 40000
@@ -29,8 +36,13 @@ def test_round_trip_from_the_domain(spec, rng):
     a2, b2 = m.inverse(x, y)
     assert np.all(np.isfinite(a2) & np.isfinite(b2)), f"{spec}: forward output has no inverse"
     err = point_distance(m, m.domain, a, b, a2, b2)
-    i = int(np.argmax(err))
-    assert err[i] <= TOL, f"{spec}: ({a[i]!r}, {b[i]!r}) -> ({x[i]!r}, {y[i]!r}) -> ({a2[i]!r}, {b2[i]!r}), error {err[i]:.3g}"
+    tol = np.full(err.shape, TOL)
+    sine = flat_rim_sine(m, a, b)
+    if sine is not None:  # a flat rim (see the module doc): the disc point's rounding / sin(lat)
+        with np.errstate(divide="ignore"):
+            tol = np.maximum(tol, np.minimum(1e-15 / sine, 1e-7))
+    i = int(np.argmax(err / tol))
+    assert err[i] <= tol[i], f"{spec}: ({a[i]!r}, {b[i]!r}) -> ({x[i]!r}, {y[i]!r}) -> ({a2[i]!r}, {b2[i]!r}), error {err[i]:.3g}"
 
 
 def _corner_allowance(m, x, y):
@@ -43,6 +55,10 @@ def _corner_allowance(m, x, y):
     if family == "sphere" and CATALOGUE.projection(proj).flat_at_far_pole:
         u, v = (x, y) if m.codomain == "disc" else sds.Mapping("disc/" + method).inverse(x, y)
         loose |= np.hypot(u, v) > 1 - 1e-6
+    with np.errstate(invalid="ignore"):
+        sine = flat_rim_sine(m, *m.inverse(x, y))
+    if sine is not None:  # within 1e-3 of a flat hemisphere rim (the equator of the centre frame)
+        loose |= ~(sine >= 1e-3)
     return loose
 
 

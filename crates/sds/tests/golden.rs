@@ -243,15 +243,51 @@ fn family(spec: &str) -> String {
     if rotated { format!("{path},rotated") } else { path }
 }
 
+/// The conditioning factor of a forward map of sphere point `a`: a rotated (lat0/lon0) whole-sphere
+/// layout takes the image's direction from the rotated point's horizontal part, which an f64
+/// rotation gets to about 2^-52 / sin(c) only (c the angular distance from the centre; the
+/// generator's near-antipode kind takes over where that exceeds its 1e-12): 1 / sin(c). Else 1.
+fn forward_amplification(spec: &str, a: (f64, f64)) -> f64 {
+    let mut parts = spec.split(',');
+    let path = parts.next().unwrap().replace("pole-at-border/", "sphere/");
+    if !path.starts_with("sphere/") {
+        return 1.0;
+    }
+    let (mut lat0, mut lon0, mut rotated) = (90f64, 0f64, false);
+    for o in parts {
+        match o.split_once('=') {
+            Some(("lat0", v)) => (lat0, rotated) = (num(v), true),
+            Some(("lon0", v)) => (lon0, rotated) = (num(v), true),
+            _ => {}
+        }
+    }
+    if !rotated || !(a.0.is_finite() && a.1.is_finite()) {
+        return 1.0;
+    }
+    let (p, c) = (unit(a.0, a.1), unit(lon0.to_radians(), lat0.to_radians()));
+    let cos_c = (p[0] * c[0] + p[1] * c[1] + p[2] * c[2]).clamp(-1.0, 1.0);
+    1.0 / (1.0 - cos_c * cos_c).sqrt().max(1e-300)
+}
+
 /// The conditioning factor of an inverse whose sphere point is `e`: the whole-sphere Lambert
 /// layouts take theta = 2 asin(r), whose derivative 2 / cos(theta/2) grows without bound next to
 /// the rim (the antipode of the centre); an error of the disc point between the two stages (or of
 /// a coordinate of the input's own 1 - r^2) is amplified by 1 / cos(theta/2) against the centre.
-/// Every other projection's d theta / d r is bounded (at most pi): 1.
+/// Likewise a flat hemisphere rim (the catalogue's flat_at_rim: the orthographic theta = asin(r))
+/// amplifies it by 1 / cos(theta), theta from the centre (in the quincuncial layout from either
+/// pole). Every other projection's d theta / d r is bounded (at most pi): 1.
 fn inverse_amplification(spec: &str, e: (f64, f64)) -> f64 {
     let mut parts = spec.split(',');
     let path = parts.next().unwrap().replace("pole-at-border/", "sphere/");
-    if !path.starts_with("sphere/lambert") {
+    let p: Vec<&str> = path.split('/').collect();
+    let row = match p.get(1).and_then(|n| sds::sphere_disc::Projection::from_name(n)) {
+        Some(proj) => proj.row(),
+        None => return 1.0,
+    };
+    // the catalogue's flat rims: the whole-sphere opposite pole, or the hemisphere's equator
+    let far_pole = p[0] == "sphere" && row.flat_at_far_pole;
+    let equator = (p[0] == "hemisphere" || p[0] == "quincuncial") && row.flat_at_rim;
+    if !(far_pole || equator) {
         return 1.0;
     }
     let (mut lat0, mut lon0, mut south) = (90f64, 0f64, false);
@@ -268,6 +304,10 @@ fn inverse_amplification(spec: &str, e: (f64, f64)) -> f64 {
     }
     let (p, c) = (unit(e.0, e.1), unit(lon0.to_radians(), lat0.to_radians()));
     let cos_theta = (p[0] * c[0] + p[1] * c[1] + p[2] * c[2]).clamp(-1.0, 1.0);
+    if equator {
+        // theta = asin(r): d theta / d r = 1 / cos(theta) (cos theta = sin of the latitude)
+        return 1.0 / cos_theta.abs().max(1e-300);
+    }
     let cos_half = ((1.0 + cos_theta) / 2.0).sqrt();
     1.0 / cos_half.max(1e-300)
 }
@@ -306,6 +346,7 @@ fn budget(spec: &str, forward: bool) -> f64 {
         "lambert" => (1.5, 3.0),       // 1.0, 2.2
         "mixture" => (2.0, 2.5),       // 1.5, 1.5
         "stereographic" => (1.5, 2.5), // 1.0, 1.2
+        "orthographic" => (1.0, 2.5),  // 0.5, 1.4
         p => panic!("no budget for the projection {p}"),
     });
     // composed with a method: the method's error, amplified by d theta / d r (inverse) or the
@@ -418,7 +459,7 @@ fn golden_mappings() {
                     err = d;
                 }
             }
-            let amp = if block.forward { 1.0 } else { inverse_amplification(&block.spec, l.e) };
+            let amp = if block.forward { forward_amplification(&block.spec, (l.a, l.b)) } else { inverse_amplification(&block.spec, l.e) };
             let (tol, what) = if block.f32 {
                 let t = if kind == Kind::Sphere { F32_REL_TOL } else { F32_REL_TOL * l.e.0.abs().max(l.e.1.abs()) };
                 (t, "f32 rel 1e-6")
@@ -556,8 +597,14 @@ fn golden_tissot() {
             for (j, name) in TISSOT_FIELDS.iter().enumerate() {
                 let (g, w) = (got[j], row[2 + j]);
                 let (err, lim) = match *name {
+                    // an exact value (a flat rim's b = 0 and D_I = inf, theta' undefined there)
+                    // must be met exactly
+                    _ if g == w || (g.is_nan() && w.is_nan()) => (0.0, tol),
                     "theta_prime" => ((g - w).abs(), tol),
                     "omega" if w.abs() < 1e-3 => ((g - w).abs(), (tol * 1e-3).max(1e-14)),
+                    // a truth below 1e-40 is zero at its 50 digits (mpmath.diff across a flat
+                    // rim): compared absolutely, within 1e-40
+                    _ if w.abs() < 1e-40 => ((g - w).abs() * 1e29, tol),
                     _ => ((g - w).abs() / w.abs(), tol),
                 };
                 let e = worst.entry(format!("{name:12} {}", if tol > TISSOT_REL { "(conditioned kinds, / bound)" } else { "" }))
