@@ -78,6 +78,18 @@ impl Case {
         matches!(self.m.layout, Layout::Sphere(p, _) if p.row().flat_at_far_pole)
     }
 
+    /// A hemisphere rim (the equator of the centre frame) where dr/dtheta = 0: the catalogue's
+    /// `flat_at_rim` (the orthographic projection), in the hemisphere and quincuncial layouts.
+    fn flat_rim(&self) -> bool {
+        matches!(self.m.layout, Layout::Hemisphere(p, _) | Layout::Quincuncial(p, _) if p.row().flat_at_rim)
+    }
+
+    /// |sin| of the latitude of (lon, lat) in the centre frame: its distance from the flat rim.
+    fn rim_sine(&self, lon: f64, lat: f64) -> f64 {
+        let p = unit(lon, lat);
+        (self.centre[0] * p[0] + self.centre[1] * p[1] + self.centre[2] * p[2]).abs()
+    }
+
     /// Does the square side have the square-root singular corners?
     fn singular_corners(&self) -> bool {
         !self.m.singular_map_points().is_empty()
@@ -170,11 +182,17 @@ impl Case {
     ///   dr/dtheta = c/4 there, so a rounding dr of the disc radius (a few 1e-16) comes back as
     ///   4 dr / c of colatitude, and at most sqrt(8 dr) = 3e-8 on the rim itself: we allow
     ///   TOL + min(4e-15 / c, 1e-7);
+    /// - a flat hemisphere rim (orthographic) at sin(lat) = s in the centre frame: r = cos(lat)
+    ///   has dr/dlat = s, so a rounding dr of the disc radius (a few 1e-16) comes back as dr / s
+    ///   of latitude, at most sqrt(2 dr) = 3e-8 on the rim: we allow TOL + min(1e-15 / s, 1e-7);
     /// - next to a square-root singular corner (within 1e-3 on the map), 1e-7 (measured: see
     ///   docs/errors.md).
     fn tol_from_domain(&self, a: f64, b: f64, x: f64, y: f64) -> f64 {
         if self.singular_corners() && near_corner(self, x, y, 1e-3) {
             return CORNER_TOL_FROM_DOMAIN;
+        }
+        if self.flat_rim() {
+            return TOL + (1e-15 / self.rim_sine(a, b)).min(1e-7);
         }
         if self.lambert_whole() {
             return TOL + (4e-15 / self.chord_to_antipode(a, b)).min(1e-7);
@@ -194,6 +212,12 @@ impl Case {
     fn tol_from_map(&self, x: f64, y: f64) -> f64 {
         if self.singular_corners() && near_corner(self, x, y, 1e-3) {
             return 1e-7;
+        }
+        if self.flat_rim() {
+            // as tol_from_domain, at the map point's sphere point; 1e-7 within 1e-3 of the rim
+            let (a, b) = self.m.inverse(x, y);
+            let s = self.rim_sine(a, b);
+            return if !(s >= 1e-3) { 1e-7 } else { TOL + (1e-15 / s).min(1e-7) };
         }
         if self.lambert_whole() {
             let (u, v) = match self.method {
@@ -599,13 +623,18 @@ fn check_f32(case: &Case, a: f32, b: f32, from_map: bool) -> Result<(), String> 
 /// f32 round trips: each direction rounds once to f32 (2^-24 relative), amplified by the map's
 /// condition (a few units), so 2e-6; where the f64 bound is loosened for conditioning the same
 /// argument with f32's rounding gives 1e-6 / c next to Lambert's opposite pole (at most
-/// sqrt(8 * 2^-23) = 1e-3 on the rim) and 3e-3 within 3e-2 of the square-root corners.
+/// sqrt(8 * 2^-23) = 1e-3 on the rim), 2e-7 / sin(lat) next to a flat hemisphere rim (the
+/// orthographic equator; at most sqrt(2 * 2^-23) = 5e-4) and 3e-3 within 3e-2 of the square-root
+/// corners.
 fn f32_tol_from_domain(case: &Case, a: f64, b: f64, x: f64, y: f64) -> f64 {
     if case.singular_corners() && near_corner(case, x, y, 3e-2) {
         return 3e-3;
     }
     if case.lambert_whole() {
         return 2e-6 + (1e-6 / case.chord_to_antipode(a, b)).min(3e-3);
+    }
+    if case.flat_rim() {
+        return 2e-6 + (2e-7 / case.rim_sine(a, b)).min(3e-3);
     }
     2e-6
 }
@@ -622,6 +651,12 @@ fn f32_tol_from_map(case: &Case, x: f64, y: f64) -> f64 {
         if u.hypot(v) > 1.0 - 1e-3 {
             return 3e-3;
         }
+    }
+    if case.flat_rim() {
+        // as f32_tol_from_domain at the map point's sphere point
+        let (a, b) = case.m.inverse(x, y);
+        let s = case.rim_sine(a, b);
+        return if !(s >= 1e-4) { 3e-3 } else { 2e-6 + (2e-7 / s).min(3e-3) };
     }
     2e-6
 }

@@ -24,6 +24,8 @@
 //! point's rounding, not by these formulas. [`colatitude_of_point`] is right to rounding for the
 //! exact f64 disc point.
 
+use core::f64::consts::FRAC_PI_2;
+
 use crate::real::Real;
 
 /// r(theta), 0 <= theta <= pi/2.
@@ -34,10 +36,17 @@ pub fn radius<T: Real>(theta: T) -> T {
 
 /// r of the latitude lat = pi/2 - theta, 0 <= lat <= pi/2: `cos(lat)`. Next to the rim this
 /// keeps the relative accuracy of lat, which theta = pi/2 - lat in f64 loses (dr/dlat = -sin(lat)
-/// would be off by 1e-16 absolute, 1e-7 relative at lat = 1e-9: Tissot's h and b there).
+/// would be off by 1e-16 absolute, 1e-7 relative at lat = 1e-9: Tissot's h and b there). The
+/// f64 value pi/2 is the pole: r = 0 there.
 #[inline(always)]
 pub fn radius_of_latitude<T: Real>(lat: T) -> T {
-    lat.cos()
+    let r = lat.cos();
+    if lat.value() == FRAC_PI_2 {
+        // the f64 pi/2 is the pole (docs/mappings.md): r = 0 exactly, the derivative kept
+        r - T::cst(r.value())
+    } else {
+        r
+    }
 }
 
 /// theta(r), 0 <= r <= 1.
