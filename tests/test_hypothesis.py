@@ -26,7 +26,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import sds
-from conftest import CATALOGUE, EVERY_SPEC, point_distance, unit_vectors
+from conftest import CATALOGUE, EVERY_SPEC, flat_rim_sine, point_distance, unit_vectors
 
 EXAMPLES = int(os.environ.get("SDS_HYPOTHESIS_EXAMPLES", "60"))
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -100,6 +100,10 @@ def tolerance(m, a, b, x, y, base=1e-12, loose=1e-7):
         c = np.linalg.norm(unit_vectors(a, b) - anti[:, None], axis=0)
         with np.errstate(divide="ignore"):
             tol = np.maximum(tol, np.minimum(4e-15 / c, loose) + base)
+    sine = flat_rim_sine(m, a, b)
+    if sine is not None:  # a flat hemisphere rim: the disc point's rounding / sin(lat)
+        with np.errstate(divide="ignore"):
+            tol = np.maximum(tol, np.minimum(1e-15 / sine, loose) + base)
     return tol
 
 

@@ -126,6 +126,15 @@ impl Case {
                 return true;
             }
         }
+        // a flat hemisphere rim (the catalogue's flat_at_rim: the orthographic equator of the
+        // centre frame), where one ulp of the disc radius stands for ~2^-53 / sin(lat) of latitude
+        if matches!(self.m.layout, Layout::Hemisphere(p, _) | Layout::Quincuncial(p, _) if p.row().flat_at_rim) && a.is_finite() {
+            let q = unit(a, b);
+            let c = self.centre;
+            if (c[0] * q[0] + c[1] * q[1] + c[2] * q[2]).abs() < within.sqrt() {
+                return true;
+            }
+        }
         false
     }
 
