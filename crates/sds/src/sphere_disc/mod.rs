@@ -67,9 +67,9 @@ pub struct ProjectionRow {
     /// to the rim is ill-conditioned (a disc point one ulp from the rim stands for a band about
     /// 3e-8 rad wide).
     pub flat_at_far_pole: bool,
-    /// Whole sphere: r'(pi), the radial slope at the rim (the opposite pole), for Tissot's
-    /// indicatrix there; None for the hemisphere-only projections.
-    pub far_pole_slope: Option<f64>,
+    /// Whole sphere: the slope r'(pi) of the disc radius at the opposite pole (the Tissot analysis
+    /// there); NaN for a hemisphere-only projection.
+    pub far_pole_slope: f64,
     /// Hemisphere: r'(pi/2) = 0, so the rim (the equator of the centre frame) is flat and the
     /// inverse next to it is ill-conditioned (a disc point one ulp from the rim stands for a
     /// band about 1.5e-8 rad wide).
@@ -96,7 +96,7 @@ pub const PROJECTIONS: [ProjectionRow; 6] = [
         whole_sphere: true,
         hemisphere_scale: SQRT_2,
         flat_at_far_pole: true,
-        far_pole_slope: Some(0.0),
+        far_pole_slope: 0.0, // d/dθ sin(θ/2) = cos(π/2)/2
         flat_at_rim: false,
         table3_method: Method::Shirley,
         parameter: None,
@@ -112,7 +112,7 @@ pub const PROJECTIONS: [ProjectionRow; 6] = [
         whole_sphere: false,
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
-        far_pole_slope: None,
+        far_pole_slope: f64::NAN,
         flat_at_rim: false,
         table3_method: Method::Conformal,
         parameter: None,
@@ -128,7 +128,7 @@ pub const PROJECTIONS: [ProjectionRow; 6] = [
         whole_sphere: true,
         hemisphere_scale: 1.0 + SQRT_2, // = 1/(sqrt2 - 1)
         flat_at_far_pole: false,
-        far_pole_slope: Some(0.5),
+        far_pole_slope: 0.5, // d/dθ tan(θ/4) = 1/(4 cos²(π/4))
         flat_at_rim: false,
         table3_method: Method::Elliptical,
         parameter: None,
@@ -144,7 +144,7 @@ pub const PROJECTIONS: [ProjectionRow; 6] = [
         whole_sphere: false,
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
-        far_pole_slope: None,
+        far_pole_slope: f64::NAN,
         flat_at_rim: false,
         table3_method: Method::Squircle,
         parameter: Some(Parameter { name: "beta", default: DEFAULT_BETA, min: 0.0, max: 1.0 }),
@@ -160,7 +160,7 @@ pub const PROJECTIONS: [ProjectionRow; 6] = [
         whole_sphere: true,
         hemisphere_scale: 2.0,
         flat_at_far_pole: false,
-        far_pole_slope: Some(1.0 / PI),
+        far_pole_slope: 1.0 / PI, // d/dθ θ/π
         flat_at_rim: false,
         table3_method: Method::Elliptical,
         parameter: None,
@@ -176,7 +176,7 @@ pub const PROJECTIONS: [ProjectionRow; 6] = [
         whole_sphere: false,
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
-        far_pole_slope: None,
+        far_pole_slope: f64::NAN,
         flat_at_rim: true,
         // Malley's method: the equal-area square -> disc step makes the samples cosine-weighted
         table3_method: Method::Shirley,
@@ -403,10 +403,34 @@ mod tests {
     #[test]
     fn rows_are_found_by_their_projection_and_name() {
         for r in PROJECTIONS {
-            assert_eq!(r.projection.row(), &r);
+            assert_eq!(r.projection.row().name, r.name);
             assert_eq!(Projection::from_name(r.name), Some(r.projection));
             assert_eq!(r.parameter.is_some(), r.projection.parameter().is_some(), "{}", r.name);
-            assert_eq!(r.far_pole_slope.is_some(), r.whole_sphere, "{}", r.name);
+        }
+    }
+
+    #[test]
+    fn far_pole_facts_match_the_whole_sphere_radius() {
+        for r in PROJECTIONS {
+            assert_eq!(r.whole_sphere, !r.far_pole_slope.is_nan(), "{}", r.name);
+            if !r.whole_sphere {
+                continue;
+            }
+            assert_eq!(r.flat_at_far_pole, r.far_pole_slope == 0.0, "{}", r.name);
+            // a one-sided difference quotient of the radius at the far pole
+            let h = 1e-6;
+            let slope = (r.projection.sphere_radius(PI) - r.projection.sphere_radius(PI - h)) / h;
+            assert!((slope - r.far_pole_slope).abs() < 1e-5, "{}: r'(pi) {slope} vs {}", r.name, r.far_pole_slope);
+        }
+    }
+
+    #[test]
+    fn flat_rim_facts_match_the_hemisphere_radius() {
+        for r in PROJECTIONS {
+            // a one-sided difference quotient of the hemisphere radius at the equator
+            let h = 1e-6;
+            let slope = (r.projection.hemisphere_radius(FRAC_PI_2) - r.projection.hemisphere_radius(FRAC_PI_2 - h)) / h;
+            assert_eq!(r.flat_at_rim, slope.abs() < 1e-5, "{}: r'(pi/2) {slope}", r.name);
         }
     }
 }
