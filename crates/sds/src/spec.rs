@@ -283,7 +283,11 @@ mod tests {
         let (m, p) = (crate::catalogue::METHODS.len(), PROJECTIONS.len());
         let whole = PROJECTIONS.iter().filter(|r| r.whole_sphere).count();
         assert_eq!(all.len(), m + p * (m + 1) + whole * (m + 1) + p * m);
-        assert_eq!(all.len(), 78, "the paper's 78 canonical specs");
+        // the paper's 78 canonical specs, the projections beyond the paper left out
+        let beyond = |s: &String| {
+            PROJECTIONS.iter().any(|r| r.section == "beyond the paper" && s.split('/').nth(1) == Some(r.name))
+        };
+        assert_eq!(all.iter().filter(|s| !beyond(s)).count(), 78, "the paper's 78 canonical specs");
         for s in all {
             assert_eq!(parse(&s).unwrap().spec(), s);
         }
