@@ -87,9 +87,9 @@ def test_tissot_against_the_50_digit_truth(spec, kind, rows):
         else:
             with np.errstate(divide="ignore", invalid="ignore"):
                 err, lim = np.abs(got - want) / np.abs(want), tol
-            # a truth below 1e-40 is zero at its 50 digits (mpmath.diff across a flat rim):
-            # compared absolutely, within 1e-40
-            err = np.where(np.abs(want) < 1e-40, np.abs(got - want) * 1e29, err)
+                # a truth below 1e-40 is zero at its 50 digits (mpmath.diff across a flat rim):
+                # compared absolutely, within 1e-40
+                err = np.where(np.abs(want) < 1e-40, np.abs(got - want) * 1e29, err)
         # an exact value (a flat rim's b = 0 and D_I = inf, theta' undefined there) must be met
         # exactly
         err = np.where((got == want) | (np.isnan(got) & np.isnan(want)), 0.0, err)
