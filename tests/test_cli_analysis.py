@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 
+import sds
 from sds.precision import EARTH_RADIUS_M
 
 REPO = Path(__file__).resolve().parents[1]
@@ -119,6 +120,6 @@ def test_precision_all_table():
     rc, out, err = run("precision", "--all", "--grid", "40")
     assert rc == 0, err
     rows = [l for l in out.splitlines() if l.startswith(("disc/", "hemisphere/", "sphere/", "quincuncial/"))]
-    assert len(rows) == 78
+    assert len(rows) == len(sds.list_mappings())  # one row per canonical spec (the catalogue's)
     assert all(l.split()[4] == "yes" for l in rows if not l.startswith("sphere/lambert")), out
     assert all("f64 limit" in l for l in rows if l.startswith("sphere/lambert"))
