@@ -33,7 +33,7 @@ use crate::disc_square::{conformal, elliptical, squircle, Method};
 use crate::domain::clamp_square;
 use crate::layout::aspect::wrap_lon;
 use crate::real::Real;
-use crate::sphere_disc::{equidistant, harmonic_mean, lambert, mixture, stereographic, Projection, FRAC_PI_2_LO};
+use crate::sphere_disc::{Projection, FRAC_PI_2_LO};
 
 /// `1 - 2|u||v|` below this is next to a corner (it is `g + e^2`: both parts are small).
 pub const NEAR: f64 = 1.0 / 64.0;
@@ -112,31 +112,20 @@ fn offset<T: Real>(u: T, v: T, lon: T, meridians: Meridians) -> T {
 }
 
 /// `1 - r^2` of a hemisphere point's disc radius, from its latitude (>= 0), to its relative
-/// precision next to the equator (each projection's `hemisphere_rim_gap`).
+/// precision next to the equator ([`Projection::hemisphere_rim_gap`]).
 #[inline(always)]
 pub fn hemisphere_gap<T: Real>(p: Projection, lat: T) -> T {
-    match p {
-        Projection::Lambert => lambert::hemisphere_rim_gap(lat),
-        Projection::Stereographic => stereographic::hemisphere_rim_gap(lat),
-        Projection::HarmonicMean => harmonic_mean::hemisphere_rim_gap(lat),
-        Projection::Mixture { beta } => mixture::hemisphere_rim_gap(lat, beta),
-        Projection::Equidistant => equidistant::hemisphere_rim_gap(lat),
-    }
+    p.hemisphere_rim_gap(lat)
 }
 
 /// `1 - r^2` of a whole-sphere point's disc radius, from its latitude, to its relative
-/// precision next to the opposite pole (each projection's `sphere_rim_gap` of the distance
+/// precision next to the opposite pole ([`Projection::sphere_rim_gap`] of the distance
 /// pi/2 + lat to that pole; the f64 -pi/2 is the pole, as in `colatitude_of`).
 #[inline(always)]
 pub fn sphere_gap<T: Real>(p: Projection, lat: T) -> T {
     let d = lat + T::cst(FRAC_PI_2); // exact (Sterbenz) next to the pole
     let d = if lat.value() == -FRAC_PI_2 { d } else { d + T::cst(FRAC_PI_2_LO) };
-    match p {
-        Projection::Lambert => lambert::sphere_rim_gap(d),
-        Projection::HarmonicMean => harmonic_mean::sphere_rim_gap(d),
-        Projection::Equidistant => equidistant::sphere_rim_gap(d),
-        Projection::Stereographic | Projection::Mixture { .. } => T::nan(),
-    }
+    p.sphere_rim_gap(d)
 }
 
 #[cfg(test)]

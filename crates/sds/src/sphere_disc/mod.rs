@@ -12,6 +12,7 @@ pub mod equidistant;
 pub mod harmonic_mean;
 pub mod lambert;
 pub mod mixture;
+pub mod orthographic;
 pub mod stereographic;
 
 use core::f64::consts::{FRAC_PI_2, PI, SQRT_2};
@@ -29,6 +30,7 @@ pub enum Projection {
     /// 0 <= beta <= 1 ([`PROJECTIONS`]' parameter row).
     Mixture { beta: f64 },
     Equidistant,
+    Orthographic,
 }
 
 /// A projection's numeric option (`,NAME=VALUE` in a spec).
@@ -51,7 +53,8 @@ pub struct ProjectionRow {
     pub title: &'static str,
     /// A one-line description for `sds list`.
     pub description: &'static str,
-    /// The section of Lambers 2016 that describes it.
+    /// The section of Lambers 2016 that describes it ("beyond the paper" for the others, whose
+    /// source is in their file's doc).
     pub section: &'static str,
     pub equal_area: bool,
     pub conformal: bool,
@@ -67,6 +70,10 @@ pub struct ProjectionRow {
     /// Whole sphere: the slope r'(pi) of the disc radius at the opposite pole (the Tissot analysis
     /// there); NaN for a hemisphere-only projection.
     pub far_pole_slope: f64,
+    /// Hemisphere: r'(pi/2) = 0, so the rim (the equator of the centre frame) is flat and the
+    /// inverse next to it is ill-conditioned (a disc point one ulp from the rim stands for a
+    /// band about 1.5e-8 rad wide).
+    pub flat_at_rim: bool,
     /// The disc -> square method the paper's Table 3 pairs it with in the quincuncial layout.
     pub table3_method: Method,
     pub parameter: Option<Parameter>,
@@ -77,7 +84,7 @@ pub const DEFAULT_BETA: f64 = 0.4;
 
 /// The catalogue of sphere <-> disc projections, in the paper's order (also that of
 /// [`Projection::ALL`]).
-pub const PROJECTIONS: [ProjectionRow; 5] = [
+pub const PROJECTIONS: [ProjectionRow; 6] = [
     ProjectionRow {
         projection: Projection::Lambert,
         name: "lambert",
@@ -90,6 +97,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         hemisphere_scale: SQRT_2,
         flat_at_far_pole: true,
         far_pole_slope: 0.0, // d/dθ sin(θ/2) = cos(π/2)/2
+        flat_at_rim: false,
         table3_method: Method::Shirley,
         parameter: None,
     },
@@ -105,6 +113,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
         far_pole_slope: f64::NAN,
+        flat_at_rim: false,
         table3_method: Method::Conformal,
         parameter: None,
     },
@@ -120,6 +129,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         hemisphere_scale: 1.0 + SQRT_2, // = 1/(sqrt2 - 1)
         flat_at_far_pole: false,
         far_pole_slope: 0.5, // d/dθ tan(θ/4) = 1/(4 cos²(π/4))
+        flat_at_rim: false,
         table3_method: Method::Elliptical,
         parameter: None,
     },
@@ -135,6 +145,7 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         hemisphere_scale: 1.0,
         flat_at_far_pole: false,
         far_pole_slope: f64::NAN,
+        flat_at_rim: false,
         table3_method: Method::Squircle,
         parameter: Some(Parameter { name: "beta", default: DEFAULT_BETA, min: 0.0, max: 1.0 }),
     },
@@ -150,7 +161,25 @@ pub const PROJECTIONS: [ProjectionRow; 5] = [
         hemisphere_scale: 2.0,
         flat_at_far_pole: false,
         far_pole_slope: 1.0 / PI, // d/dθ θ/π
+        flat_at_rim: false,
         table3_method: Method::Elliptical,
+        parameter: None,
+    },
+    ProjectionRow {
+        projection: Projection::Orthographic,
+        name: "orthographic",
+        title: "Orthographic (Malley)",
+        description: "orthographic, hemisphere only; with shirley: cosine-weighted (not in the paper)",
+        section: "beyond the paper",
+        equal_area: false,
+        conformal: false,
+        whole_sphere: false,
+        hemisphere_scale: 1.0,
+        flat_at_far_pole: false,
+        far_pole_slope: f64::NAN,
+        flat_at_rim: true,
+        // Malley's method: the equal-area square -> disc step makes the samples cosine-weighted
+        table3_method: Method::Shirley,
         parameter: None,
     },
 ];
@@ -175,6 +204,7 @@ impl Projection {
             Projection::HarmonicMean => 2,
             Projection::Mixture { .. } => 3,
             Projection::Equidistant => 4,
+            Projection::Orthographic => 5,
         };
         &PROJECTIONS[i]
     }
@@ -229,6 +259,46 @@ impl Projection {
             Projection::HarmonicMean => harmonic_mean::radius(theta).scale(1.0 + SQRT_2),
             Projection::Mixture { beta } => mixture::radius(theta, beta),
             Projection::Equidistant => theta.scale(2.0 / PI),
+            Projection::Orthographic => orthographic::radius(theta),
+        }
+    }
+
+    /// [`Self::hemisphere_radius`] of the latitude lat = pi/2 - theta (0 <= lat <= pi/2): for a
+    /// projection with a flat rim ([`ProjectionRow::flat_at_rim`]) from lat itself, whose relative
+    /// accuracy next to the rim the colatitude loses; else of [`colatitude_of`]`(lat)`.
+    #[inline]
+    pub fn hemisphere_radius_of_latitude<T: Real>(self, lat: T) -> T {
+        match self {
+            Projection::Orthographic => orthographic::radius_of_latitude(lat),
+            _ => self.hemisphere_radius(colatitude_of(lat)),
+        }
+    }
+
+    /// `1 - r^2` of a hemisphere point's disc radius from its latitude (>= 0), with its relative
+    /// precision next to the equator, where `1 - hemisphere_radius(..)^2` would cancel (for the
+    /// exact singular corners, `layout::corner`).
+    #[inline(always)]
+    pub fn hemisphere_rim_gap<T: Real>(self, lat: T) -> T {
+        match self {
+            Projection::Lambert => lambert::hemisphere_rim_gap(lat),
+            Projection::Stereographic => stereographic::hemisphere_rim_gap(lat),
+            Projection::HarmonicMean => harmonic_mean::hemisphere_rim_gap(lat),
+            Projection::Mixture { beta } => mixture::hemisphere_rim_gap(lat, beta),
+            Projection::Equidistant => equidistant::hemisphere_rim_gap(lat),
+            Projection::Orthographic => orthographic::hemisphere_rim_gap(lat),
+        }
+    }
+
+    /// `1 - r^2` of a whole-sphere point's disc radius from `d`, its angular distance to the
+    /// opposite pole, with its relative precision next to that pole; NaN for a hemisphere-only
+    /// projection.
+    #[inline(always)]
+    pub fn sphere_rim_gap<T: Real>(self, d: T) -> T {
+        match self {
+            Projection::Lambert => lambert::sphere_rim_gap(d),
+            Projection::HarmonicMean => harmonic_mean::sphere_rim_gap(d),
+            Projection::Equidistant => equidistant::sphere_rim_gap(d),
+            Projection::Stereographic | Projection::Mixture { .. } | Projection::Orthographic => T::nan(),
         }
     }
 
@@ -241,11 +311,41 @@ impl Projection {
             Projection::HarmonicMean => harmonic_mean::colatitude(r.scale(SQRT_2 - 1.0)),
             Projection::Mixture { beta } => mixture::colatitude(r, beta),
             Projection::Equidistant => r.scale(FRAC_PI_2),
+            Projection::Orthographic => orthographic::colatitude(r),
         };
         if theta.value() > FRAC_PI_2 {
             T::cst(FRAC_PI_2)
         } else {
             theta
+        }
+    }
+
+    /// [`Self::hemisphere_colatitude`] of the disc point (u, v) with r = |(u, v)|: for a
+    /// projection with a flat rim ([`ProjectionRow::flat_at_rim`]) from the exact squares of u
+    /// and v (right to rounding for the exact f64 point), else of r.
+    #[inline]
+    pub fn hemisphere_colatitude_of_point<T: Real>(self, u: T, v: T, r: T) -> T {
+        match self {
+            Projection::Orthographic => {
+                let theta = orthographic::colatitude_of_point(u, v, r);
+                if theta.value() > FRAC_PI_2 {
+                    T::cst(FRAC_PI_2)
+                } else {
+                    theta
+                }
+            }
+            _ => self.hemisphere_colatitude(r),
+        }
+    }
+
+    /// [`Self::sphere_colatitude`] of the disc point (u, v) with r = |(u, v)|: for a projection
+    /// flat at the far pole ([`ProjectionRow::flat_at_far_pole`]) from the exact squares of u and
+    /// v, else of r.
+    #[inline]
+    pub fn sphere_colatitude_of_point<T: Real>(self, u: T, v: T, r: T) -> T {
+        match self {
+            Projection::Lambert => lambert::colatitude_of_point(u, v, r),
+            _ => self.sphere_colatitude(r),
         }
     }
 
@@ -256,7 +356,7 @@ impl Projection {
             Projection::Lambert => lambert::radius(theta),
             Projection::HarmonicMean => harmonic_mean::radius(theta),
             Projection::Equidistant => equidistant::radius(theta),
-            Projection::Stereographic | Projection::Mixture { .. } => T::nan(),
+            Projection::Stereographic | Projection::Mixture { .. } | Projection::Orthographic => T::nan(),
         }
     }
 
@@ -267,7 +367,7 @@ impl Projection {
             Projection::Lambert => lambert::colatitude(r),
             Projection::HarmonicMean => harmonic_mean::colatitude(r),
             Projection::Equidistant => equidistant::colatitude(r),
-            Projection::Stereographic | Projection::Mixture { .. } => T::nan(),
+            Projection::Stereographic | Projection::Mixture { .. } | Projection::Orthographic => T::nan(),
         };
         if theta.value() > PI {
             T::cst(PI)
@@ -349,6 +449,16 @@ mod tests {
             let h = 1e-6;
             let slope = (r.projection.sphere_radius(PI) - r.projection.sphere_radius(PI - h)) / h;
             assert!((slope - r.far_pole_slope).abs() < 1e-5, "{}: r'(pi) {slope} vs {}", r.name, r.far_pole_slope);
+        }
+    }
+
+    #[test]
+    fn flat_rim_facts_match_the_hemisphere_radius() {
+        for r in PROJECTIONS {
+            // a one-sided difference quotient of the hemisphere radius at the equator
+            let h = 1e-6;
+            let slope = (r.projection.hemisphere_radius(FRAC_PI_2) - r.projection.hemisphere_radius(FRAC_PI_2 - h)) / h;
+            assert_eq!(r.flat_at_rim, slope.abs() < 1e-5, "{}: r'(pi/2) {slope}", r.name);
         }
     }
 }
