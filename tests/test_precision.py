@@ -1,5 +1,6 @@
 """Round-trip precision (sds.precision, the paper's section 5.2): the 1 um floor of every mapping
-from every start domain, the f64 limit of the whole-sphere Lambert layouts at the opposite pole,
+from every start domain, the f64 limit of the maps with a flat rim (whole-sphere Lambert at the opposite
+pole, orthographic at the equator),
 and the distance measure itself (closed forms)."""
 
 from __future__ import annotations
@@ -15,7 +16,19 @@ from sds import precision as P
 EPS = 2.0 ** -53  # spacing of f64 numbers just below 1
 
 ALL = sds.list_mappings()
-LIMITED = [s for s in ALL if s.startswith("sphere/lambert")]
+
+
+def _flat_rim(spec):
+    """The catalogue's word: a whole-sphere layout flat at the opposite pole, or a hemisphere
+    projection flat at the equator (both squeeze a band next to that rim into f64's last bits)."""
+    family, projection, _ = sds.Mapping(spec).parts
+    if projection is None:
+        return False
+    row = sds.catalogue().projection(projection)
+    return row.flat_at_far_pole if family == "sphere" else row.flat_at_rim
+
+
+LIMITED = [s for s in ALL if _flat_rim(s)]
 
 
 def test_distance_is_the_great_circle_angle_and_the_euclidean_distance():
@@ -40,15 +53,16 @@ def test_every_round_trip_within_one_micrometre(spec):
     assert r.meets_floor and not r.f64_limited
 
 
-@pytest.mark.parametrize("spec", LIMITED + ["sphere/lambert/squircle,center=south", "sphere/lambert,lat0=30,lon0=20"])
-def test_whole_sphere_lambert_meets_the_floor_outside_the_opposite_pole_cap(spec):
+@pytest.mark.parametrize("spec", LIMITED + ["sphere/lambert/squircle,center=south", "sphere/lambert,lat0=30,lon0=20",
+                                  "hemisphere/orthographic,lat0=45,lon0=10"])
+def test_flat_rim_maps_meet_the_floor_outside_the_band_next_to_the_rim(spec):
     r = P.precision(spec, grid=150)
     assert r.f64_limited
-    assert r.max_error_m_outside_cap <= P.FLOOR_M, (spec, r.max_error_m_outside_cap)
+    assert r.max_error_m_outside_band <= P.FLOOR_M, (spec, r.max_error_m_outside_band)
     # and the cap is where the rest is: the overall maximum is larger
-    assert r.max_error_m >= r.max_error_m_outside_cap
+    assert r.max_error_m >= r.max_error_m_outside_band
     j = r.as_json()
-    assert j["meets_1um_outside_opposite_pole_cap"] is True and j["opposite_pole_cap_rad"] == P.OPPOSITE_POLE_CAP_RAD
+    assert j["meets_1um_outside_flat_rim_band"] is True and j["flat_rim_band_rad"] == P.FLAT_RIM_BAND_RAD
 
 
 @pytest.mark.parametrize("method", ["", "/shirley", "/conformal"])

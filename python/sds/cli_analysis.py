@@ -248,10 +248,10 @@ def cmd_precision(args: argparse.Namespace) -> int:
                  f"{_pt(w.worst['domain_point'])} -> map {_pt(w.worst['map_point'])} -> {_pt(w.worst['round_trip'])}")
     lines.append(f"1 um floor: {'met' if r.meets_floor else 'NOT met'} ({_metres(r.max_error_m)})")
     if r.f64_limited:
-        lines.append(f"outside {P.OPPOSITE_POLE_CAP_RAD} rad ({_metres(P.OPPOSITE_POLE_CAP_RAD * P.EARTH_RADIUS_M)}) of the "
-                     f"opposite pole: {_metres(r.max_error_m_outside_cap)} "
-                     f"({'met' if r.meets_floor_outside_cap else 'NOT met'}); inside it f64 map coordinates "
-                     "limit every whole-sphere Lambert map to about 4 eps / d radians at a distance d "
+        lines.append(f"outside {P.FLAT_RIM_BAND_RAD} rad ({_metres(P.FLAT_RIM_BAND_RAD * P.EARTH_RADIUS_M)}) of the "
+                     f"flat rim: {_metres(r.max_error_m_outside_band)} "
+                     f"({'met' if r.meets_floor_outside_band else 'NOT met'}); inside it f64 map coordinates "
+                     "limit a map with a flat rim to a few eps / d radians at a distance d "
                      "(docs/precision.md)")
     _write("\n".join(lines) + "\n")
     return EXIT_OK
@@ -288,8 +288,8 @@ def _precision_all(args) -> int:
             by = {s.kind: s for s in r.starts}
             row = (f"{r.spec:42s} {by['map'].max_error_m:10.3g} {by['domain'].max_error_m:11.3g} "
                    f"{r.max_error_m:10.3g}  {'yes' if r.meets_floor else 'NO'}"
-                   + (f" (f64 limit at the opposite pole; outside {P.OPPOSITE_POLE_CAP_RAD} rad: "
-                      f"{r.max_error_m_outside_cap:.3g} m, {'yes' if r.meets_floor_outside_cap else 'NO'})"
+                   + (f" (f64 limit at the flat rim; outside {P.FLAT_RIM_BAND_RAD} rad: "
+                      f"{r.max_error_m_outside_band:.3g} m, {'yes' if r.meets_floor_outside_band else 'NO'})"
                       if r.f64_limited else "") + "\n")
             out.write(row.encode())
             out.flush()
@@ -297,7 +297,7 @@ def _precision_all(args) -> int:
     worst = max(results, key=lambda r: r.max_error_m)
     if args.json:
         _write(_json({"grid": args.grid, "radius_m": P.EARTH_RADIUS_M, "floor_m": P.FLOOR_M,
-                      "opposite_pole_cap_rad": P.OPPOSITE_POLE_CAP_RAD,
+                      "flat_rim_band_rad": P.FLAT_RIM_BAND_RAD,
                       "max_error_m": worst.max_error_m, "worst_spec": worst.spec,
                       "meet_floor": ok, "count": len(results),
                       "mappings": [r.as_json() for r in results]}))
@@ -306,8 +306,8 @@ def _precision_all(args) -> int:
     out.write((f"{ok} of {len(results)} meet the 1 um floor; worst {worst.spec}: {_metres(worst.max_error_m)} "
                f"(from the {worst.worst_start.kind})\n").encode())
     if capped:
-        out.write((f"{sum(r.meets_floor_outside_cap for r in capped)} of the {len(capped)} others (whole-sphere Lambert) meet "
-                   f"it outside {P.OPPOSITE_POLE_CAP_RAD} rad of the opposite pole, where f64 itself sets the limit "
+        out.write((f"{sum(r.meets_floor_outside_band for r in capped)} of the {len(capped)} others (a flat rim: whole-sphere Lambert, orthographic) meet "
+                   f"it outside {P.FLAT_RIM_BAND_RAD} rad of the flat rim, where f64 itself sets the limit "
                    "(docs/precision.md)\n").encode())
     out.flush()
     return EXIT_OK

@@ -39,12 +39,13 @@ __all__ = ["EARTH_RADIUS_M", "FLOOR_M", "StartResult", "Precision", "precision",
 EARTH_RADIUS_M = 6_371_000.0
 # The issue's floor: every mapping, from every start domain, round trip <= 1 micrometre on Earth.
 FLOOR_M = 1e-6
-# The whole-sphere Lambert layouts squeeze the cap of radius d around the opposite pole into a
-# band of width d^2/8 at the disc's rim (or the square's border), so the spacing eps = 2^-53 of
-# f64 numbers next to 1 limits every f64 map to a round trip of about 4 eps / d radians there
-# (0.2 m at d = 3e-8): no algorithm does better with f64 map coordinates. Outside this cap
-# (0.03 rad, 191 km on Earth) every such layout meets the floor; results report both.
-OPPOSITE_POLE_CAP_RAD = 0.03
+# A flat rim (r' = 0 there: the opposite pole of the whole-sphere Lambert layouts, the equator of
+# the orthographic hemisphere) squeezes the band of width d next to it into a band of width about
+# d^2/2 at the disc's rim (or the square's border), so the spacing eps = 2^-53 of f64 numbers next
+# to 1 limits every f64 map to a round trip of a few eps / d radians there (0.2 m at d = 3e-8): no
+# algorithm does better with f64 map coordinates. Outside this band (0.03 rad, 191 km on Earth)
+# every such layout meets the floor; results report both.
+FLAT_RIM_BAND_RAD = 0.03
 
 
 def _method(m: Mapping) -> Optional[str]:
@@ -229,21 +230,21 @@ class StartResult:
     nan_count: int
     worst: dict            # {"input": [..], "domain_point": [..], "round_trip": [..]}
     errors: Optional[np.ndarray] = field(default=None, repr=False)
-    # Whole-sphere Lambert layouts only: the largest error outside OPPOSITE_POLE_CAP_RAD of the
+    # Whole-sphere Lambert layouts only: the largest error outside FLAT_RIM_BAND_RAD of the
     # opposite pole (None for the other mappings, where there is no such f64 limit).
-    max_error_outside_cap: Optional[float] = None
+    max_error_outside_band: Optional[float] = None
 
     @property
-    def max_error_m_outside_cap(self) -> Optional[float]:
-        return None if self.max_error_outside_cap is None else _to_m(None, self.max_error_outside_cap)
+    def max_error_m_outside_band(self) -> Optional[float]:
+        return None if self.max_error_outside_band is None else _to_m(None, self.max_error_outside_band)
 
     def as_json(self) -> dict:
         out = {"start": self.start, "kind": self.kind, "count": self.count,
                "max_error": self.max_error, "max_error_m": self.max_error_m,
                "p99_error_m": self.p99_error_m, "mean_error_m": self.mean_error_m,
                "nan_count": self.nan_count, "worst": self.worst}
-        if self.max_error_outside_cap is not None:
-            out["max_error_m_outside_opposite_pole_cap"] = self.max_error_m_outside_cap
+        if self.max_error_outside_band is not None:
+            out["max_error_m_outside_flat_rim_band"] = self.max_error_m_outside_band
         return out
 
 
@@ -276,17 +277,17 @@ class Precision:
     @property
     def f64_limited(self) -> bool:
         """A whole-sphere Lambert layout: next to the opposite pole f64 itself limits it."""
-        return self.starts[0].max_error_outside_cap is not None
+        return self.starts[0].max_error_outside_band is not None
 
     @property
-    def max_error_m_outside_cap(self) -> Optional[float]:
+    def max_error_m_outside_band(self) -> Optional[float]:
         if not self.f64_limited:
             return None
-        return max(s.max_error_m_outside_cap for s in self.starts)
+        return max(s.max_error_m_outside_band for s in self.starts)
 
     @property
-    def meets_floor_outside_cap(self) -> bool:
-        return self.f64_limited and self.max_error_m_outside_cap <= FLOOR_M
+    def meets_floor_outside_band(self) -> bool:
+        return self.f64_limited and self.max_error_m_outside_band <= FLOOR_M
 
     def as_json(self) -> dict:
         w = self.worst_start
@@ -296,9 +297,9 @@ class Precision:
             "radius_m": EARTH_RADIUS_M,
             "max_error": self.max_error, "max_error_m": self.max_error_m,
             "meets_1um": self.meets_floor,
-            **({"opposite_pole_cap_rad": OPPOSITE_POLE_CAP_RAD,
-                "max_error_m_outside_opposite_pole_cap": self.max_error_m_outside_cap,
-                "meets_1um_outside_opposite_pole_cap": self.meets_floor_outside_cap}
+            **({"flat_rim_band_rad": FLAT_RIM_BAND_RAD,
+                "max_error_m_outside_flat_rim_band": self.max_error_m_outside_band,
+                "meets_1um_outside_flat_rim_band": self.meets_floor_outside_band}
                if self.f64_limited else {}),
             "worst": {"start": w.start, "kind": w.kind, **w.worst},
             "starts": {s.kind: s.as_json() for s in self.starts},
@@ -329,35 +330,50 @@ def _round_trip(m: Mapping, kind: str, start: str, a, b, keep_errors: bool) -> S
         "round_trip": pt(p2[i], q2[i]),
         "coordinates": ("lon lat in degrees" if sphere else "u v"),
     }
-    outside_cap = None
+    outside_band = None
     if _f64_limited(m):
-        far = _from_opposite_pole(m, p, q) >= OPPOSITE_POLE_CAP_RAD
-        outside_cap = float(err[far].max()) if far.any() else 0.0
+        far = _from_flat_rim(m, p, q) >= FLAT_RIM_BAND_RAD
+        outside_band = float(err[far].max()) if far.any() else 0.0
     return StartResult(
         start=start, kind=kind, count=int(err.size), max_error=float(err[i]),
         max_error_m=_to_m(m, err[i]),
         p99_error_m=_to_m(m, np.quantile(finite, 0.99)) if finite.size else float("nan"),
         mean_error_m=_to_m(m, finite.mean()) if finite.size else float("nan"),
         nan_count=int(np.sum(~np.isfinite(err))), worst=worst,
-        errors=err if keep_errors else None, max_error_outside_cap=outside_cap,
+        errors=err if keep_errors else None, max_error_outside_band=outside_band,
     )
 
 
-def _f64_limited(m: Mapping) -> bool:
-    """A whole-sphere projection whose rim (the opposite pole) is flat: r'(pi) = 0 (the catalogue)."""
+def _flat_rim(m: Mapping) -> Optional[float]:
+    """The angular distance from the map centre of a flat rim, where r' = 0 (the catalogue): pi for
+    a whole-sphere projection flat at the opposite pole, pi/2 for a hemisphere projection flat at
+    the equator; None for a mapping without one."""
     family, projection, _ = m.parts
-    return family == "sphere" and projection is not None and catalogue().projection(projection).flat_at_far_pole
+    if projection is None:
+        return None
+    row = catalogue().projection(projection)
+    if family == "sphere" and row.flat_at_far_pole:
+        return math.pi
+    if family != "sphere" and row.flat_at_rim:
+        return math.pi / 2
+    return None
 
 
-def _from_opposite_pole(m: Mapping, lon, lat) -> np.ndarray:
-    """Great-circle distance (radians) of (lon, lat) from the antipode of the map centre."""
+def _f64_limited(m: Mapping) -> bool:
+    """Is the round trip limited by f64 map coordinates next to a flat rim?"""
+    return _flat_rim(m) is not None
+
+
+def _from_flat_rim(m: Mapping, lon, lat) -> np.ndarray:
+    """Great-circle distance (radians) of (lon, lat) from the flat rim ([`_flat_rim`]): from the
+    antipode of the map centre, or from the great circle pi/2 away from it."""
     o = _options(m)
     if "lat0" in o or "lon0" in o:
         lat0, lon0 = math.radians(float(o.get("lat0", 90))), math.radians(float(o.get("lon0", 0)))
     else:
         lat0, lon0 = (-math.pi / 2 if o.get("center") == "south" else math.pi / 2), 0.0
-    # the distance from the centre, by the haversine formula; the antipode is pi minus it
-    return np.pi - distance(m, np.full_like(lon, lon0), np.full_like(lat, lat0), lon, lat)
+    # the distance from the centre, by the haversine formula; the rim is _flat_rim(m) from it
+    return np.abs(_flat_rim(m) - distance(m, np.full_like(lon, lon0), np.full_like(lat, lat0), lon, lat))
 
 
 def precision(spec: Union[str, Mapping], grid: int = 2000, n_domain: Optional[int] = None,

@@ -191,11 +191,11 @@ def _precision_html(rows: List[dict], grid: int) -> str:
     body = []
     for r in rows:
         cells = "".join(f'<td>{format_metres(r["starts"][kind]["max_error_m"])}</td>' for kind in ("map", "domain"))
-        capped = r.get("max_error_m_outside_opposite_pole_cap")
+        capped = r.get("max_error_m_outside_flat_rim_band")
         note = ""
         if capped is not None:
-            note = (f'<br><small>{format_metres(capped)} outside {r["opposite_pole_cap_rad"]} rad '
-                    'of the opposite pole (f64 limit inside it, see below)</small>')
+            note = (f'<br><small>{format_metres(capped)} outside {r["flat_rim_band_rad"]} rad '
+                    'of the flat rim (f64 limit inside it, see below)</small>')
         body.append(f'<tr><td class="spec">{html.escape(r["spec"])}</td>{cells}<td>{r["max_error_m"]:.3g}{note}</td></tr>')
     head = "<th>from the map (the paper's grid, plus the map's special points)</th><th>from the domain</th>"
     return (
@@ -211,7 +211,8 @@ def _precision_html(rows: List[dict], grid: int) -> str:
         f'or disc instead (forward, then inverse), which the paper did not test. The whole-sphere Lambert layouts '
         f'squeeze a cap of radius d round the opposite pole into a band of width d\u00b2/8 at the rim, so next to '
         f'that pole f64 map coordinates themselves limit every implementation to about 4\u00b7eps/d radians '
-        f'(0.2 m at d = 3e-8); outside a 0.03 rad cap they too stay under 1 \u00b5m. Computed by sds.precision; '
+        f'(0.2 m at d = 3e-8); outside a 0.03 rad cap they too stay under 1 \u00b5m (likewise the orthographic '
+        f'hemisphere at its equator, where r\u2032 = 0 too). Computed by sds.precision; '
         f'`sds precision SPEC` gives the same from the command line.</p></section>'
     )
 
