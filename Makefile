@@ -27,7 +27,7 @@ $(BUILD_STAMP): $(DEPS_STAMP) $(RUST_SOURCES)
 test: setup test-rust test-python
 
 test-rust:
-	cargo test --quiet -p sds -p sds-image
+	cargo test --quiet -p sds -p sds-image -p sds-shader
 
 test-python: setup
 	$(PY) -m pytest -q

@@ -28,6 +28,7 @@ class _Mapping:
         """R of D_A = a b / R: the target's area over the source's (DESIGN.md)."""
 
 def list_mappings() -> list[str]: ...
+def _shader(spec: str, lang: str, direction: str, name: str) -> str | bytes: ...
 def format_rows(values: npt.NDArray[np.float64], n_cols: int) -> bytes:
     """Rows of %.17g numbers separated by spaces, one row a line (the CLI's output path)."""
 

@@ -267,10 +267,25 @@ fn list_mappings() -> Vec<String> {
     sds::list_mappings()
 }
 
+/// Shader code for a spec (crates/sds-shader): text, or bytes for SPIR-V. Used by python/sds/shader.py.
+#[pyfunction]
+fn _shader<'py>(py: Python<'py>, spec: &str, lang: &str, direction: &str, name: &str) -> PyResult<Bound<'py, PyAny>> {
+    let langs = || sds_shader::Lang::ALL.iter().map(|l| l.name()).collect::<Vec<_>>().join(", ");
+    let l = sds_shader::Lang::from_name(lang)
+        .ok_or_else(|| PyValueError::new_err(format!("unknown shader language '{lang}': valid languages are {}", langs())))?;
+    let d = sds_shader::Direction::from_name(direction)
+        .ok_or_else(|| PyValueError::new_err(format!("unknown direction '{direction}': valid directions are forward, inverse, both")))?;
+    match sds_shader::shader(spec, l, d, name).map_err(PyValueError::new_err)? {
+        sds_shader::Code::Text(t) => Ok(pyo3::types::PyString::new(py, &t).into_any()),
+        code => Ok(pyo3::types::PyBytes::new(py, &code.into_bytes()).into_any()),
+    }
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyMapping>()?;
     m.add_function(wrap_pyfunction!(list_mappings, m)?)?;
+    m.add_function(wrap_pyfunction!(_shader, m)?)?;
     m.add_function(wrap_pyfunction!(format_rows, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("TISSOT_NAMES", sds::Tissot::NAMES.to_vec())?;
