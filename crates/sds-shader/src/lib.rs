@@ -119,6 +119,11 @@ pub fn shader(spec: &str, lang: Lang, direction: Direction, prefix: &str) -> Res
         return Ok(Code::Text(header + &wgsl));
     }
     translate(&wgsl, lang, prefix).map(|c| match c {
+        // GLSL (ES strictly) wants `#version` first: the header goes below it
+        Code::Text(t) if matches!(lang, Lang::Glsl | Lang::GlslEs) && t.starts_with("#version") => {
+            let (version, rest) = t.split_at(t.find('\n').map_or(t.len(), |i| i + 1));
+            Code::Text(format!("{version}{header}{rest}"))
+        }
         Code::Text(t) => Code::Text(header + &t),
         other => other,
     })
@@ -510,10 +515,8 @@ fn header(m: &Mapping, lang: Lang, direction: Direction, prefix: &str) -> String
     }
     let _ = writeln!(h, "// Transcendental functions are our own (Cephes' single-precision polynomials, S. L. Moshier);");
     let _ = writeln!(h, "// builtins used: sqrt, abs, min, max, clamp, round, select, fma, bitcast (docs/gpu.md).");
-    if matches!(lang, Lang::GlslEs | Lang::Hlsl) {
-        let _ = writeln!(h, "// Note: {} has no guaranteed fused fma, so the error-free products next to rims and corners", if lang == Lang::Hlsl { "HLSL's mad" } else { "GLSL ES 3.1" });
-        let _ = writeln!(h, "//   may be plain products there (a little less accurate next to them).");
-    }
+    let _ = writeln!(h, "// Next to rims and corners the code forms exact rounding errors of products (Dekker's product, no");
+    let _ = writeln!(h, "//   fma): compile it without fast-math reassociation, or those points lose accuracy.");
     h.push('\n');
     h
 }
@@ -605,7 +608,10 @@ mod tests {
         let body = &t[t.find("\nconst ").unwrap()..];
         assert!(!body.contains("sds_"), "{body}");
         assert!(body.contains("fn env_forward(") && body.contains("fn env_main("));
-        shader("quincuncial/lambert/conformal", Lang::Glsl, Direction::Both, "env").unwrap();
+        let g = shader("quincuncial/lambert/conformal", Lang::Glsl, Direction::Both, "env").unwrap();
+        assert!(g.text().unwrap().starts_with("#version 450"), "GLSL must start with #version");
+        let g = shader("disc/stretch", Lang::GlslEs, Direction::Both, "sds").unwrap();
+        assert!(g.text().unwrap().starts_with("#version 310 es\n// disc/stretch"), "GLSL ES must start with #version");
         let e = shader("cube/lambert", Lang::Wgsl, Direction::Both, "sds").unwrap_err();
         assert!(e.contains("valid forms are"), "{e}");
         let e = shader("disc/stretch", Lang::Wgsl, Direction::Both, "9x").unwrap_err();

@@ -14,8 +14,9 @@
 // is our own (sds_sincos, sds_atan, sds_atan2): lavapipe's atan is off by 3.3e-6 and its asin by
 // 3.9e-4, which would break the 1e-6 bound (docs/gpu.md). Polynomials from Cephes' single
 // precision sinf, cosf and atanf (S. L. Moshier); constants split with Cody and Waite's method.
-// Error-free products use fma (a fused fma makes fma(a, b, -a*b) the exact rounding error; an
-// unfused one makes it 0 and only costs accuracy next to the rims and corners).
+// Error-free products are Dekker's (Veltkamp's split, no fma): Vulkan's Fma need not be fused,
+// and on lavapipe it is not (fma(a, b, -a*b) came back 0 in every case measured, docs/gpu.md), so
+// fma(a, b, -a*b) is no error-free product there. Dekker's product came back exact in every case.
 
 // ---------------------------------------------------------------------------------------------
 // Constants: f32 roundings, with the rest in a _LO part where it matters.
@@ -82,13 +83,29 @@ fn sds_hypot(a: f32, b: f32) -> f32 {
     return select(scaled, sqrt(s), s > 1e-30 && s < 1e30);
 }
 
-// 1 - u^2 - v^2 from the exact squares (fma gives their rounding errors): a few ulp of the result
+// The rounding error of a * b, exactly (Dekker 1971, "A floating-point technique for extending
+// the available precision", with Veltkamp's split by 2^12 + 1), for |a|, |b| < 2^100: four
+// products and plain sums only, no fma (see the top of this file).
+fn sds_split(a: f32) -> vec2<f32> {
+    let c = 4097.0 * a;
+    let hi = c - (c - a);
+    return vec2<f32>(hi, a - hi);
+}
+
+fn sds_prod_err(a: f32, b: f32) -> f32 {
+    let p = a * b;
+    let x = sds_split(a);
+    let y = sds_split(b);
+    return ((x.x * y.x - p) + x.x * y.y + x.y * y.x) + x.y * y.y;
+}
+
+// 1 - u^2 - v^2 from the exact squares (sds_prod_err gives their rounding errors): a few ulp of the result
 // even next to the rim, where it vanishes (the core's eft::one_minus_norm2).
 fn sds_one_minus_norm2(p: vec2<f32>) -> f32 {
     let pu = p.x * p.x;
     let pv = p.y * p.y;
-    let eu = fma(p.x, p.x, -pu);
-    let ev = fma(p.y, p.y, -pv);
+    let eu = sds_prod_err(p.x, p.x);
+    let ev = sds_prod_err(p.y, p.y);
     let big = max(pu, pv);
     let small = min(pu, pv);
     return ((1.0 - big) - small) - (eu + ev);
@@ -291,14 +308,13 @@ fn sds_squircle_rim(p: vec2<f32>) -> f32 {
 // sqrt(P) + sqrt(M) of the coordinate along a's axis. M's factor sqrt2 - |a| - |b|, which vanishes
 // at a corner, is written (2 - (|a| + |b|)^2)/(sqrt2 + |a| + |b|) with
 // 2 - (|a| + |b|)^2 = (1 - a^2 - b^2) + (1 - 2|a||b|), a sum of two terms >= 0 each formed with
-// its rounding error (the core uses sqrt2 in two parts and a two-sum; compilers may simplify a
-// two-sum away, an fma they keep).
+// its rounding error (sds_prod_err; the core uses sqrt2 in two parts and a two-sum).
 fn sds_elliptical_den(a: f32, b: f32, rim: f32) -> f32 {
     let aa = abs(a);
     let ab = abs(b);
     let p = (sds_SQRT2 + aa - ab) * (sds_SQRT2 + aa + ab);
     let pr = aa * ab;
-    let c = (1.0 - 2.0 * pr) - 2.0 * fma(aa, ab, -pr);
+    let c = (1.0 - 2.0 * pr) - 2.0 * sds_prod_err(aa, ab);
     let m1 = max(max(rim, 0.0) + max(c, 0.0), 0.0) / ((sds_SQRT2 + aa + ab) + sds_SQRT2_LO);
     let m = m1 * (sds_SQRT2 - aa + ab);
     return sqrt(p) + sqrt(max(m, 0.0));
@@ -411,7 +427,7 @@ fn sds_conformal_d2s(p: vec2<f32>) -> vec2<f32> {
     let a = abs(p.x);
     let b = abs(p.y);
     let pr = a * b;
-    let c = max((1.0 - 2.0 * pr) - 2.0 * fma(a, b, -pr), 0.0);
+    let c = max((1.0 - 2.0 * pr) - 2.0 * sds_prod_err(a, b), 0.0);
     let d = (a - b) * (a + b);
     let corner = c == 0.0 && d == 0.0;
     let r = sds_rf(vec2<f32>(2.0 - c, -d), vec2<f32>(c, d));
@@ -569,7 +585,7 @@ fn sds_sphere_ok(p: vec2<f32>) -> bool {
 // |lon| < 2^12 pi (beyond, it is only as good as those parts).
 fn sds_wrap_lon(lon: f32) -> f32 {
     let k = round(lon * 0.15915494309189535);
-    let w = ((lon - k * (2.0 * sds_RED1)) - k * (2.0 * sds_RED2)) - k * (2.0 * sds_RED3);
+    let w = ((lon - k * (4.0 * sds_RED1)) - k * (4.0 * sds_RED2)) - k * (4.0 * sds_RED3);
     var r = select(w, lon, abs(lon) <= sds_PI);
     r = select(r, r + (2.0 * sds_PI), r < -sds_PI);
     r = select(r, r - (2.0 * sds_PI), r > sds_PI);
