@@ -26,7 +26,7 @@ from .raster import read_image, reproject, tile_quincuncial, write_image  # noqa
 
 # Loaded on first use (PEP 562): the world maps and the paper report are heavier imports that the
 # point commands and `sds reproject` do not need, and every CLI start pays for what is imported.
-_LAZY = {"draw_map": "vector", "load_world": "vector", "build_paper": "report"}
+_LAZY = {"draw_map": "vector", "load_world": "vector", "build_paper": "report", "shader": "shaders"}
 
 
 def __getattr__(name: str):
@@ -42,4 +42,4 @@ def __getattr__(name: str):
 def __dir__():
     return sorted(set(globals()) | set(_LAZY))
 
-__all__ = ["Mapping", "list_mappings", "catalogue", "describe", "tissot", "analyze", "Tissot", "Analysis", "__version__"]
+__all__ = ["Mapping", "list_mappings", "catalogue", "describe", "tissot", "analyze", "Tissot", "Analysis", "shader", "__version__"]

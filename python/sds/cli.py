@@ -569,6 +569,7 @@ def cmd_inverse(args: argparse.Namespace) -> int:
 from . import cli_reproject  # noqa: E402,F401  (sds reproject)
 from . import cli_paper  # noqa: E402,F401  (sds draw, sds paper)
 from . import cli_analysis  # noqa: E402,F401  (sds analyze, sds precision)
+from . import cli_shader  # noqa: E402,F401  (sds shader)
 
 
 if __name__ == "__main__":
