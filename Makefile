@@ -7,7 +7,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 DEPS_STAMP := $(VENV)/.deps-installed
 BUILD_STAMP := $(VENV)/.sds-built
-RUST_SOURCES := $(shell find crates -name '*.rs' -o -name 'Cargo.toml' -o -name '*.txt') Cargo.toml Cargo.lock pyproject.toml
+RUST_SOURCES := $(shell find crates -name '*.rs' -o -name 'Cargo.toml' -o -name '*.txt' -o -name '*.wgsl' -o -name '*.tsv') Cargo.toml Cargo.lock pyproject.toml
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
 .PHONY: setup test test-rust test-python demo clean
