@@ -67,7 +67,7 @@ def test_shader_api_and_errors():
     assert isinstance(sds.shader("disc/shirley", "spirv"), bytes)
     for lang in ("glsl", "glsl-es", "hlsl", "msl"):
         assert "sds_forward" in sds.shader("hemisphere/lambert/conformal,lat0=48,lon0=11", lang)
-    with pytest.raises(ValueError, match="valid methods are"):
+    with pytest.raises(sds.SpecError, match="valid methods are"):
         sds.shader("disc/foo")
     with pytest.raises(ValueError, match="valid languages are"):
         sds.shader("disc/shirley", "cuda")

@@ -10,6 +10,7 @@ languages. docs/gpu.md has the conventions and the accuracy measured on a Vulkan
 from __future__ import annotations
 
 from . import _core
+from ._api import Mapping
 
 LANGS = ("wgsl", "glsl", "glsl-es", "hlsl", "msl", "spirv")
 DIRECTIONS = ("forward", "inverse", "both")
@@ -22,8 +23,8 @@ def shader(spec: str, lang: str = "wgsl", *, direction: str = "both", name: str 
     back as bytes (a binary module), the others as text with a header comment that names the
     spec, the conventions and the measured accuracy. ``direction``: forward, inverse or both.
     ``name``: the prefix of every top-level name (``NAME_forward``, ``NAME_inverse``, ...).
-    Raises ValueError with a sentence naming what is valid.
+    Raises :class:`sds.SpecError` for a bad spec and ValueError for a bad language, direction or
+    name, each with a sentence naming what is valid.
     """
-    if not isinstance(spec, str):
-        raise TypeError(f"spec must be a string, not {type(spec).__name__}")
+    Mapping(spec)  # a bad spec (or a non-string) is a SpecError, as everywhere in sds
     return _core._shader(spec, lang, direction, name)
