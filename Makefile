@@ -7,7 +7,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 DEPS_STAMP := $(VENV)/.deps-installed
 BUILD_STAMP := $(VENV)/.sds-built
-RUST_SOURCES := $(shell find crates -name '*.rs' -o -name 'Cargo.toml' -o -name '*.txt') Cargo.toml Cargo.lock pyproject.toml
+RUST_SOURCES := $(shell find crates -name '*.rs' -o -name 'Cargo.toml' -o -name '*.txt' -o -name '*.wgsl' -o -name '*.tsv') Cargo.toml Cargo.lock pyproject.toml
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
 .PHONY: setup test test-rust test-python demo clean
@@ -27,7 +27,7 @@ $(BUILD_STAMP): $(DEPS_STAMP) $(RUST_SOURCES)
 test: setup test-rust test-python test-docs
 
 test-rust:
-	cargo test --quiet -p sphere-disc-square -p sphere-disc-square-raster -p sphere-disc-square-image -p sphere-disc-square-c
+	cargo test --quiet -p sphere-disc-square -p sphere-disc-square-raster -p sphere-disc-square-image -p sphere-disc-square-c -p sphere-disc-square-shader
 
 test-python: setup
 	$(PY) -m pytest -q

@@ -26,7 +26,7 @@ from .raster import read_image, reproject, tile_quincuncial, write_image  # noqa
 
 # Loaded on first use (PEP 562): the world maps and the paper report are heavier imports that the
 # point commands and `sds reproject` do not need, and every CLI start pays for what is imported.
-_LAZY = {"draw_map": "vector", "load_world": "vector", "data_path": "vector", "build_paper": "report"}
+_LAZY = {"draw_map": "vector", "load_world": "vector", "data_path": "vector", "build_paper": "report", "shader": "shaders"}
 
 
 def __getattr__(name: str):
@@ -59,5 +59,6 @@ __all__ = [
     "draw_map",
     "load_world",
     "data_path",
+    "shader",
     "__version__",
 ]

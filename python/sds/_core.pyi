@@ -39,6 +39,8 @@ class _Mapping:
         """R of D_A = a b / R: the target's area over the source's (docs/conventions.md, section 6)."""
 
 def list_mappings() -> list[str]: ...
+def _shader(spec: str, lang: str, direction: str, name: str) -> str | bytes:
+    """The shader code of a spec (crates/sds-shader): text, or SPIR-V as bytes."""
 def _catalogue() -> dict[str, list[Any]]:
     """The catalogue rows as dicts: methods, projections, families, option_specs."""
 def format_rows(values: npt.NDArray[np.float64], n_cols: int) -> bytes:
