@@ -355,11 +355,13 @@ def test_the_opposite_pole_of_the_whole_sphere_layouts_is_infinite():
 
 
 def test_singular_corners_are_infinite_and_undefined():
-    # No f64 point of the closed disc is the corner (1/sqrt2 rounds outside); the points within
-    # 1e-12 of it, where f64 keeps fewer than 4 digits of the Jacobian, are reported as the corner.
+    # No f64 point of the closed disc is the corner (1/sqrt2 rounds outside, but within the 4 ulp
+    # that count as the rim: docs/conventions.md, section 8); the points within 1e-12 of it, where
+    # f64 keeps fewer than 4 digits of the Jacobian, are reported as the corner.
     c = math.sqrt(0.5)
     c1 = np.nextafter(c, 0)
-    assert not sds.Mapping("disc/squircle").forward(c, c)[0] <= 1  # (c, c) is outside: NaN
+    assert c * c + c * c > 1  # (c, c) is outside the closed disc by rounding ...
+    assert sds.Mapping("disc/squircle").forward(c, c) == (1.0, 1.0)  # ... and taken as the corner
     for method in SINGULAR_METHODS:
         m = sds.Mapping("disc/" + method)
         u, v = m.inverse(np.array([1.0, -1.0, -1.0, 1.0]), np.array([1.0, 1.0, -1.0, -1.0]))

@@ -121,5 +121,10 @@ def test_precision_all_table():
     assert rc == 0, err
     rows = [l for l in out.splitlines() if l.startswith(("disc/", "hemisphere/", "sphere/", "quincuncial/"))]
     assert len(rows) == len(sds.list_mappings())  # one row per canonical spec (the catalogue's)
-    assert all(l.split()[4] == "yes" for l in rows if not l.startswith("sphere/lambert")), out
-    assert all("f64 limit" in l for l in rows if l.startswith("sphere/lambert"))
+    # the maps with a flat rim (the catalogue's: whole-sphere Lambert, orthographic) are limited by
+    # f64 next to it and meet the floor outside the band; every other one meets it everywhere
+    flat = {r["spec"] for r in json.loads(run("precision", "--all", "--grid", "8", "--json")[1])["mappings"]
+            if "meets_1um_outside_flat_rim_band" in r}
+    assert flat and all(s.startswith(("sphere/lambert", "hemisphere/orthographic", "quincuncial/orthographic")) for s in flat)
+    assert all(l.split()[4] == "yes" for l in rows if l.split()[0] not in flat), out
+    assert all("f64 limit" in l and l.endswith("yes)") for l in rows if l.split()[0] in flat), out

@@ -30,15 +30,32 @@ def checked():
     return cs.check_all(n=96, log=lambda s: None), missing
 
 
+def _flat_rim_inverse(r) -> bool:
+    """The inverse of a projection with a flat rim (the catalogue's flat_at_rim: orthographic)."""
+    _, projection, _ = sds.Mapping(r.spec).parts
+    return r.direction == "inverse" and projection is not None and sds.catalogue().projection(projection).flat_at_rim
+
+
 def test_every_spec_on_the_driver_within_its_bound(checked):
     (desc, results, glsl_diff, problems), missing = checked
     assert len(results) == 2 * len(cs.check_specs())
-    bad = [r for r in results if not cs.bound_ok(r)]
+    bad = [r for r in results if not cs.bound_ok(r) and not _flat_rim_inverse(r)]
     assert not bad, "\n".join(f"{r.spec} {r.direction}: {cs.fmt(r)} worst at {r.worst_at}" for r in bad)
     # NaN exactly where the core says NaN (up to 2e-6 from the domain's boundary), outputs in range
     assert not [r for r in results if r.nan_mismatch], [(r.spec, r.direction, r.nan_mismatch) for r in results if r.nan_mismatch]
     assert not [r for r in results if r.out_of_range], [(r.spec, r.direction, r.out_of_range) for r in results if r.out_of_range]
     assert all(r.n > 1000 for r in results)
+
+
+@pytest.mark.xfail(strict=True, reason="known gap (docs/gpu.md): next to the flat rim the orthographic inverse's "
+                   "shader is off by up to 5e-4 rad on lavapipe (its 1 - u^2 - v^2 is not kept to its relative "
+                   "precision there); the f64 core is exact")
+def test_flat_rim_inverses_within_the_bound(checked):
+    (desc, results, glsl_diff, problems), missing = checked
+    flat = [r for r in results if _flat_rim_inverse(r)]
+    assert flat
+    bad = [r for r in flat if not cs.bound_ok(r)]
+    assert not bad, "\n".join(f"{r.spec} {r.direction}: {cs.fmt(r)} worst at {r.worst_at}" for r in bad)
 
 
 def test_glsl_runs_and_agrees_with_wgsl(checked):

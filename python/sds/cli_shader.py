@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 import sys
 
-from .cli import Arg, UsageError, command
+from ._cli_common import Arg, UsageError, command
 from .shaders import DIRECTIONS, LANGS, shader
 
 

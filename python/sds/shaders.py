@@ -25,6 +25,12 @@ def shader(spec: str, lang: str = "wgsl", *, direction: str = "both", name: str 
     ``name``: the prefix of every top-level name (``NAME_forward``, ``NAME_inverse``, ...).
     Raises :class:`sds.SpecError` for a bad spec and ValueError for a bad language, direction or
     name, each with a sentence naming what is valid.
+
+    >>> code = sds.shader("disc/shirley", "glsl")
+    >>> code.splitlines()[0]
+    '#version 450 core'
+    >>> "sds_forward" in sds.shader("quincuncial/lambert/shirley", "wgsl", direction="forward")
+    True
     """
     Mapping(spec)  # a bad spec (or a non-string) is a SpecError, as everywhere in sds
     return _core._shader(spec, lang, direction, name)

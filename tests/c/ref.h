@@ -274,10 +274,40 @@ static inline int golden_in_target(char kind, double g1, double g2) {
     return fabs(g2) <= M_PI / 2 && fabs(g1) <= M_PI;
 }
 
+/* What the called direction takes: 's' sphere, 'd' disc, 'q' square. */
+static inline char golden_input_kind(const golden_block *b) {
+    golden_block other = *b;
+    other.forward = !b->forward;
+    return golden_output_kind(&other);
+}
+
+/* Is the input (a, b) outside the closed domain by at most 4 ulp, the boundary point by the
+ * contract (docs/conventions.md, section 8; tests/test_golden.py's slack_points)? */
+static inline int golden_in_slack(char kind, int f32, double a, double b) {
+    double eps = f32 ? 0x1p-23 : 0x1p-52;
+    if (kind == 'd') {
+        double n2 = a * a + b * b, top = (1 + 4 * eps) * (1 + 4 * eps);
+        return n2 > 1 && n2 <= top;
+    }
+    if (kind == 'q') {
+        double top = 1 + 4 * eps;
+        return !golden_in_target('q', a, b) && fabs(a) <= top && fabs(b) <= top;
+    }
+    double top = (f32 ? (double)(float)(M_PI / 2) : M_PI / 2) + 4 * eps;
+    return isfinite(a) && fabs(b) > M_PI / 2 && fabs(b) <= top;
+}
+
 /* Is (g1, g2) right for point i of the block, by the rules of tests/test_golden.py? */
 static inline int golden_ok(const golden_block *b, size_t i, double g1, double g2) {
     char kind = golden_output_kind(b);
-    if (!strcmp(b->kind, "out-of-domain")) return isnan(g1) && isnan(g2);
+    if (!strcmp(b->kind, "out-of-domain")) {
+        /* within 4 ulp of the domain: the boundary point's image (the bits are checked against the
+         * core separately): in the target, or NaN where the boundary point has none (the south
+         * pole of a northern hemisphere); farther out NaN */
+        if (golden_in_slack(golden_input_kind(b), b->f32, b->a[i], b->b[i]))
+            return (isnan(g1) && isnan(g2)) || (isfinite(g1) && isfinite(g2) && golden_in_target(kind, g1, g2));
+        return isnan(g1) && isnan(g2);
+    }
     if (!strcmp(b->kind, "huge-lon")) return isfinite(g1) && isfinite(g2) && golden_in_target(kind, g1, g2);
     if (!strcmp(b->kind, "antipode")) {
         double tol = 1e-12;

@@ -311,6 +311,10 @@ def compare(spec: str, forward: bool, pts: np.ndarray, got: np.ndarray, m) -> Re
         near = np.abs(1 - np.maximum(np.abs(a), np.abs(b))) < 2e-6
     elif dom_in == "hemisphere":
         near = np.abs(centre_latitude(spec, a, b)) < 2e-6
+    if sph_in:
+        # the poles: the core takes |lat| up to 4 ulp beyond pi/2 as the pole (the 4-ulp rule of
+        # docs/conventions.md, section 8), the shaders do not (docs/gpu.md)
+        near |= np.abs(np.abs(b) - np.pi / 2) < 2e-6
     ok = ~rnan & ~gnan
     if sph_out:
         err = sphere_distance(gx, gy, rx, ry)

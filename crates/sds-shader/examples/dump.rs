@@ -1,4 +1,4 @@
-//! `cargo run -p sds-shader --example dump -- SPEC [LANG]`: print one spec's shader (for working on
+//! `cargo run -p sphere-disc-square-shader --example dump -- SPEC [LANG]`: print one spec's shader (for working on
 //! the WGSL without rebuilding the Python extension; `sds shader` is the user's command).
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -176,6 +176,17 @@ fn hemi(p: Projection, arg: &str, radius: bool) -> String {
     }
 }
 
+/// theta of a hemisphere disc point of radius `r` whose rim distance 1 - r^2 is `rim` (a WGSL
+/// expression kept to its relative precision): a projection with a flat rim (the catalogue's
+/// `flat_at_rim`) takes it, since its theta(r) is ill-conditioned next to the rim.
+fn hemi_colatitude(p: Projection, r: &str, rim: &str) -> String {
+    if p.row().flat_at_rim {
+        format!("sds_{}_hc_rim({r}, {rim})", projection_name(p))
+    } else {
+        hemi(p, r, false)
+    }
+}
+
 fn whole(p: Projection, arg: &str, radius: bool) -> String {
     let f = if radius { "sr" } else { "sc" };
     format!("sds_{}_{f}({arg})", projection_name(p))
@@ -245,22 +256,29 @@ fn glue(m: &Mapping, direction: Direction) -> String {
                 hemi(p, "sds_colatitude_of(c.y)", true)
             );
             let mut iv = String::new();
+            let rim;
             match me {
                 Some(me) => {
                     let n = method_name(me);
                     fw += &format!("    return sds_clamp_square(sds_{n}_d2s(d));\n");
                     iv += &format!(
-                        "    if (!sds_in_square(p)) {{\n{nan}    let d = sds_clamp_disc(sds_{n}_s2d(p));\n    let pol = sds_disc_to_polar(d);\n    // the square's border is the equator, exactly\n    let r = select(pol.x, 1.0, max(abs(p.x), abs(p.y)) == 1.0);\n"
+                        "    if (!sds_in_square(p)) {{\n{nan}    let d = sds_clamp_disc(sds_{n}_s2d(p));\n    let pol = sds_disc_to_polar(d);\n    // the square's border is the equator, exactly\n    let border = max(abs(p.x), abs(p.y)) == 1.0;\n    let r = select(pol.x, 1.0, border);\n"
                     );
+                    rim = if me == Method::Conformal {
+                        "select(sds_one_minus_norm2(d), 0.0, border)".to_string()
+                    } else {
+                        format!("select(sds_{n}_rim(p), 0.0, border)")
+                    };
                 }
                 None => {
                     fw += "    return d;\n";
                     iv += &format!("    if (!sds_in_disc(p)) {{\n{nan}    let pol = sds_disc_to_polar(p);\n    let r = pol.x;\n");
+                    rim = "sds_one_minus_norm2(p)".to_string();
                 }
             }
             iv += &format!(
                 "    let theta = min({}, sds_PI_2);\n    let c = vec2<f32>(pol.y, max(sds_latitude_of(theta), 0.0));\n    return {};\n",
-                hemi(p, "r", false),
+                hemi_colatitude(p, "r", &rim),
                 f.from
             );
             (fw, iv)
@@ -315,8 +333,8 @@ fn glue(m: &Mapping, direction: Direction) -> String {
                 hemi(p, "sds_colatitude_of(abs(c.y))", true)
             );
             let iv = format!(
-                "    if (!sds_in_square(p)) {{\n{nan}    let north = sds_in_diamond(p);\n    let s = sds_clamp_square(sds_diamond_to_square(select(sds_fold(p), p, north)));\n    let pol = sds_disc_to_polar(sds_clamp_disc(sds_{n}_s2d(s)));\n    let lat = max(sds_latitude_of(min({}, sds_PI_2)), 0.0);\n    let c = vec2<f32>((pol.y - sds_PI_4) - sds_PI_4_LO, select(-lat, lat, north));\n    return {};\n",
-                hemi(p, "pol.x", false),
+                "    if (!sds_in_square(p)) {{\n{nan}    let north = sds_in_diamond(p);\n    let s = sds_clamp_square(sds_diamond_to_square(select(sds_fold(p), p, north)));\n    let dq = sds_clamp_disc(sds_{n}_s2d(s));\n    let pol = sds_disc_to_polar(dq);\n    let lat = max(sds_latitude_of(min({}, sds_PI_2)), 0.0);\n    let c = vec2<f32>((pol.y - sds_PI_4) - sds_PI_4_LO, select(-lat, lat, north));\n    return {};\n",
+                hemi_colatitude(p, "pol.x", &if me == Method::Conformal { "sds_one_minus_norm2(dq)".to_string() } else { format!("sds_{n}_rim(s)") }),
                 f.from
             );
             (fw, iv)

@@ -573,6 +573,22 @@ fn sds_equidistant_sc(r: f32) -> f32 {
     return fma(r, sds_PI, r * sds_PI_LO);
 }
 
+// Orthographic (orthographic.rs): r = sin(theta), one hemisphere.
+fn sds_orthographic_hr(theta: f32) -> f32 {
+    return sds_sincos(theta).x;
+}
+
+fn sds_orthographic_hc(r: f32) -> f32 {
+    return sds_asin(r);
+}
+
+// theta of the disc point with radius r and rim distance w = 1 - r^2 (given to its relative
+// precision by the caller): atan2(r, sqrt(w)) next to the flat rim, where asin(r) would take r's
+// rounding to sqrt(eps).
+fn sds_orthographic_hc_rim(r: f32, w: f32) -> f32 {
+    return select(sds_atan2(r, sqrt(max(w, 0.0))), sds_orthographic_hc(r), r <= 0.7);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Layouts (crates/sds/src/mapping.rs, layout/quincuncial.rs, layout/aspect.rs)
 

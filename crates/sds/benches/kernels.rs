@@ -4,7 +4,7 @@
 //! we need is the median of several repeats.
 //!
 //! ```text
-//! cargo bench -p sds --bench kernels -- [--n N] [--block B] [--samples S] [--min-ms T] [--threads-sweep] SPEC...
+//! cargo bench -p sphere-disc-square --bench kernels -- [--n N] [--block B] [--samples S] [--min-ms T] [--threads-sweep] SPEC...
 //! ```
 //!
 //! - one thread: the kernel inside a 1-thread rayon pool, over a `--block`-point array (default

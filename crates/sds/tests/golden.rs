@@ -30,7 +30,7 @@
 //! (absolute max(1e-14, tol/1000) where it is below 1e-3); near a singular corner and next to
 //! the opposite pole of a whole-sphere layout max(1e-11, 4 * 2^-53 / d), d the distance.
 //!
-//! `cargo test -p sds --test golden -- --nocapture` prints the worst measured error per spec
+//! `cargo test -p sphere-disc-square --test golden -- --nocapture` prints the worst measured error per spec
 //! family and direction (ulps of 1) and per Tissot quantity.
 
 use std::collections::BTreeMap;

@@ -19,7 +19,7 @@
 //! documented in docs/errors.md:
 //!
 //! ```text
-//! PROPTEST_CASES=200000 SDS_SWEEP_POINTS=1000000 cargo test -p sds --test properties --release
+//! PROPTEST_CASES=200000 SDS_SWEEP_POINTS=1000000 cargo test -p sphere-disc-square --test properties --release
 //! ```
 
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4, PI};
