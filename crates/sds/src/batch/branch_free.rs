@@ -5,8 +5,8 @@
 //! infinite arguments, which keeps a loop over them from being vectorised. The forms here are the
 //! same operations, in the same order, with every case a select and the fallback left out: equal
 //! to those functions to the bit where they are valid, finite garbage (or NaN) elsewhere, for
-//! kernels that flag the invalid points and redo them through the generic code. [`mask`] and
-//! [`pick`] are the select itself; [`atan_ratio`] is atan of a quotient with the quotient folded
+//! kernels that flag the invalid points and redo them through the generic code. `mask` and
+//! `pick` are the select itself; [`atan_ratio`] is atan of a quotient with the quotient folded
 //! into the reduction (one division instead of two).
 
 use crate::fastmath::{cos_kernel, horner, reduce_pio2, sin_kernel, ATAN, PI_HI, PI_LO, PIO2_HI, PIO2_LO, PIO4_HI, PIO4_LO, TAN_PI_8};
@@ -26,7 +26,7 @@ pub fn atan_ratio(num: f64, den: f64) -> f64 {
     pick(upper, PIO4_HI + (r + PIO4_LO), r).copysign(num)
 }
 
-/// All ones where `c`, else zero: for [`pick`].
+/// All ones where `c`, else zero: for `pick`.
 #[inline(always)]
 pub(crate) fn mask(c: bool) -> u64 {
     (c as u64).wrapping_neg()
