@@ -644,10 +644,11 @@ impl Mapping {
                 (x as f32, y as f32)
             };
             return with_disc_fast!(forward m, fast => {
+                // branch-free: a point outside the f64 disc goes to the exact pass, which widens
                 let fast = |u: f32, v: f32| {
-                    let (u, v) = widen(u, v);
+                    let (u, v) = (u as f64, v as f64);
                     let (x, y, flag) = fast(u, v);
-                    (x as f32, y as f32, flag)
+                    (x as f32, y as f32, flag | (u * u + v * v > 1.0))
                 };
                 run2_two_pass(a, b, oa, ob, fast, exact)
             }; else per_method!(m, K => run2(a, b, oa, ob, |u, v| {
@@ -688,11 +689,12 @@ impl Mapping {
             };
             return with_disc_fast!(inverse m, fast => {
                 // The f32 rounding can leave the disc too: flagged, and stepped back by disc_f32.
+                // branch-free: a point outside the square goes to the exact pass, which widens
                 let fast = |x: f32, y: f32| {
-                    let (x, y) = widen(x, y);
+                    let (x, y) = (x as f64, y as f64);
                     let (u, v, flag) = fast(x, y);
                     let (a, b) = (u as f32, v as f32);
-                    (a, b, flag | (a as f64 * a as f64 + b as f64 * b as f64 > 1.0))
+                    (a, b, flag | (x.abs() > 1.0) | (y.abs() > 1.0) | (a as f64 * a as f64 + b as f64 * b as f64 > 1.0))
                 };
                 run2_two_pass(a, b, oa, ob, fast, exact)
             }; else per_method!(m, K => run2(a, b, oa, ob, |x, y| {
