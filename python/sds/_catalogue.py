@@ -79,6 +79,11 @@ class ProjectionRow:
     parameter: Optional[Parameter]
 
     @property
+    def in_paper(self) -> bool:
+        """Is it one of the paper's projections (its section a section number of Lambers 2016)?"""
+        return self.section[:1].isdigit()
+
+    @property
     def label(self) -> str:
         """The title with the parameter's default and the paper's section."""
         if not self.parameter:
@@ -142,8 +147,9 @@ class Catalogue:
         return tuple(s for f in rows for s in f.specs)
 
     def table3(self) -> Tuple[Tuple[str, str], ...]:
-        """The (projection, method) pairs of the paper's Table 3 (quincuncial layout)."""
-        return tuple((p.name, p.table3_method) for p in self.projections)
+        """The (projection, method) pairs of the paper's Table 3 (quincuncial layout): the paper's
+        projections only (a projection beyond the paper names a method too, for its own layouts)."""
+        return tuple((p.name, p.table3_method) for p in self.projections if p.in_paper)
 
     def equal_area(self) -> ProjectionRow:
         """The equal-area projection (the paper's Figures 1 and 4 use it with its Table 3 method)."""

@@ -34,6 +34,7 @@ __all__ = [
     "Cell",
     "METHODS",
     "PROJECTIONS",
+    "PAPER_PROJECTIONS",
     "QUINCUNCIAL",
     "world_image",
     "reproject_world",
@@ -46,6 +47,8 @@ _CAT = catalogue()
 METHODS = [m.name for m in _CAT.methods]
 METHOD_NAMES = {m.name: m.label for m in _CAT.methods}
 PROJECTIONS = [p.name for p in _CAT.projections]
+# the paper's own (Table 2); the statistics and Tissot sections beyond the paper take them all
+PAPER_PROJECTIONS = [p.name for p in _CAT.projections if p.in_paper]
 PROJECTION_NAMES = {p.name: p.label for p in _CAT.projections}
 WHOLE_SPHERE = {p.name for p in _CAT.projections if p.whole_sphere}
 QUINCUNCIAL = list(_CAT.table3())
@@ -422,7 +425,7 @@ def make_table1(ctx: Context) -> Table:
 
 def make_table2(ctx: Context) -> Table:
     sphere_row, hemi_row, da_row, di_row = [], [], [], []
-    for P in PROJECTIONS:
+    for P in PAPER_PROJECTIONS:
         if P in WHOLE_SPHERE:
             sphere_row.append(ctx.vector_map(f"sphere/{P}", f"t2-{P}-sphere.svg"))
         else:
@@ -438,7 +441,7 @@ def make_table2(ctx: Context) -> Table:
         "hemisphere in a disc, and D_A and D_I of the hemisphere map (Figure 6's colours). World maps: Natural "
         "Earth 1:110m land, coastlines and borders with a 30\u00b0 graticule (SVG; land is filled through the "
         "inverse map so it stays right at the rim). The mixture uses \u03b2 = 0.4 as in the paper.",
-        [PROJECTION_NAMES[P] for P in PROJECTIONS],
+        [PROJECTION_NAMES[P] for P in PAPER_PROJECTIONS],
         [("Sphere to disc", sphere_row), ("Hemisphere to disc", hemi_row), ("D_A (hemisphere)", da_row),
          ("D_I (hemisphere)", di_row)],
     )
