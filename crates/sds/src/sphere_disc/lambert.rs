@@ -32,14 +32,7 @@ pub fn colatitude<T: Real>(r: T) -> T {
 /// so theta is right to rounding for the exact f64 disc point.
 #[inline]
 pub fn colatitude_of_point<T: Real>(u: T, v: T, r: T) -> T {
-    if r.value() <= 0.7 {
-        return colatitude(r);
-    }
-    // The value from the exact squares, with the derivative of 1 - u^2 - v^2.
-    let w = T::cst(1.0) - (u.sq() + v.sq());
-    let exact = crate::eft::one_minus_norm2(u.value(), v.value()).max(0.0);
-    let w = w + T::cst(exact - w.value());
-    r.atan2(w.sqrt()).scale(2.0)
+    super::asin_of_point(u, v, r).scale(2.0)
 }
 
 /// `1 - r^2` of the hemisphere radius `sqrt2 sin(theta/2)` as a function of the latitude

@@ -380,6 +380,24 @@ impl Projection {
 /// pi/2 = FRAC_PI_2 + FRAC_PI_2_LO to about 1e-33.
 pub(crate) const FRAC_PI_2_LO: f64 = 6.123233995736766e-17;
 
+/// asin(r) of the disc point (u, v), r = |(u, v)|, right to rounding for the exact f64 point even
+/// next to the rim. There asin is ill-conditioned in r, and r = hypot(u, v) has already rounded
+/// (the exact point's 1 - r^2 would be lost: up to 1e-8 rad), so for r > 0.7 it is
+/// `atan2(r, sqrt(1 - u^2 - v^2))` with `1 - u^2 - v^2` from the exact squares
+/// (`eft::one_minus_norm2`), carrying the derivative of 1 - u^2 - v^2 for `Dual2`. For the
+/// projections whose colatitude is an arcsine of r: whole-sphere Lambert (2 asin r) and
+/// orthographic (asin r).
+#[inline]
+pub fn asin_of_point<T: Real>(u: T, v: T, r: T) -> T {
+    if r.value() <= 0.7 {
+        return r.asin();
+    }
+    let w = T::cst(1.0) - (u.sq() + v.sq());
+    let exact = crate::eft::one_minus_norm2(u.value(), v.value()).max(0.0);
+    let w = w + T::cst(exact - w.value());
+    r.atan2(w.sqrt())
+}
+
 /// The colatitude of a latitude in [-pi/2, pi/2], `pi/2 - lat`, exact for the f64 input: the
 /// f64 value of pi/2 is 6.1e-17 short of the true pole, which would otherwise be a relative error
 /// of 6e-17/theta next to the pole. The f64 pole itself (+-FRAC_PI_2) is the pole: theta = 0 or pi.

@@ -60,18 +60,11 @@ pub fn colatitude<T: Real>(r: T) -> T {
 /// Next to the rim `asin(r)` is ill-conditioned in r, and r = hypot(u, v) has already rounded:
 /// the exact input's 1 - r^2 would be lost (an error of up to 1e-8 rad). There we use
 /// `theta = atan2(r, sqrt(1 - u^2 - v^2))` with `1 - u^2 - v^2` formed from the exact squares,
-/// so theta is right to rounding for the exact f64 disc point (as for the whole-sphere Lambert
-/// rim, crate::sphere_disc::lambert::colatitude_of_point).
+/// so theta is right to rounding for the exact f64 disc point ([`super::asin_of_point`], shared with the
+/// whole-sphere Lambert rim).
 #[inline]
 pub fn colatitude_of_point<T: Real>(u: T, v: T, r: T) -> T {
-    if r.value() <= 0.7 {
-        return colatitude(r);
-    }
-    // The value from the exact squares, with the derivative of 1 - u^2 - v^2.
-    let w = T::cst(1.0) - (u.sq() + v.sq());
-    let exact = crate::eft::one_minus_norm2(u.value(), v.value()).max(0.0);
-    let w = w + T::cst(exact - w.value());
-    r.atan2(w.sqrt())
+    super::asin_of_point(u, v, r)
 }
 
 /// `1 - r^2` of the radius `sin(theta) = cos(lat)` as a function of the latitude: `sin^2(lat)`,
