@@ -26,7 +26,7 @@ use super::{simd, CHUNK};
 use crate::cube::{CubeMethod, CUBE_METHODS, NO_FACE};
 use crate::domain::{clamp_square, near_square};
 use crate::layout::aspect::{clamp_lat, wrap_lon, Aspect};
-use crate::layout::octahedral::lonlat_to_vector;
+use crate::layout::octahedral::{sin_cos_lon, vector_of};
 use crate::mapping::{Layout, Mapping};
 use crate::real::{Fast, Real};
 
@@ -247,37 +247,39 @@ fn direction_select(face: u8, s: Lane, t: Lane) -> (Lane, Lane, Lane) {
     (Lane(x), Lane(y), Lane(z))
 }
 
-/// The fast pass forward of method `I` (its index in [`CUBE_METHODS`]), north-centred, no
-/// ellipsoid, (lon, lat) in radians: [`Mapping::forward_cube`]'s operations on [`Lane`] up to the
-/// face's gnomonic point (for a method with faces of its own, all of them), and whether the
-/// point needs the generic code instead (then the values are garbage). [`face_lane`] does the
-/// rest, in a loop of its own (or, for the methods that [`fused`] names, in this one).
+/// The fast pass forward, its first step (the same for every method): (lon, lat) in radians ->
+/// the longitude's sine and cosine (the first half of [`crate::layout::octahedral::lonlat_to_vector`]
+/// on [`Lane`]) and the latitude, and whether the point needs the generic code instead (then the
+/// values are garbage): non-finite input, |lat| beyond pi/2 (snapped or refused by
+/// `forward_centre`), a longitude reduced through the libm (beyond 8 pi).
 #[inline(always)]
-fn forward_lane<const I: usize>(c: f64, lon: f64, lat: f64) -> (u8, f64, f64, bool) {
-    let method: CubeMethod = const { CUBE_METHODS[I].method };
-    // forward_centre's rare cases: non-finite input, |lat| beyond pi/2 (snapped or refused), a
-    // longitude reduced through the libm (beyond 8 pi)
+fn longitude_lane(lon: f64, lat: f64) -> (f64, f64, f64, bool) {
     let odd = !(lon.abs() <= 8.0 * PI) || !(lat.abs() <= FRAC_PI_2);
-    let (x, y, z) = lonlat_to_vector(Lane(lon), Lane(lat));
+    let (sl, cl) = sin_cos_lon(Lane(lon));
+    (sl.0, cl.0, lat, odd)
+}
+
+/// The second step: the direction (the rest of `lonlat_to_vector`).
+#[inline(always)]
+fn vector_lane(sl: f64, cl: f64, lat: f64) -> (f64, f64, f64) {
+    let (x, y, z) = vector_of(Lane(sl), Lane(cl), Lane(lat));
+    (x.0, y.0, z.0)
+}
+
+/// The fast pass forward of method `I` (its index in [`CUBE_METHODS`]), its second step:
+/// [`Mapping::forward_cube`]'s operations on [`Lane`] from the direction up to the face's
+/// gnomonic point (for a method with faces of its own, all of them). [`face_lane`] does the
+/// rest, in a loop of its own.
+#[inline(always)]
+fn forward_lane<const I: usize>(c: f64, x: f64, y: f64, z: f64) -> (u8, f64, f64) {
+    let method: CubeMethod = const { CUBE_METHODS[I].method };
+    let (x, y, z) = (Lane(x), Lane(y), Lane(z));
     let (face, a, b) = if const { CUBE_METHODS[I].own_faces } {
         method.forward(x, y, z, c)
-    } else if const { fused(I) } {
-        let (face, s, t) = face_select(x, y, z);
-        let (a, b) = method.face_forward(s, t, c);
-        (face, a, b)
     } else {
         face_select(x, y, z)
     };
-    (face, a.0, b.0, odd)
-}
-
-/// Does row `i` run its face map (forward: in the first step's loop; inverse: in the second's)
-/// together with the face selection, instead of in a loop of its own? The methods defined
-/// piecewise by the larger of |s| and |t| (`kinks_on_diagonals`: QSC's quarter swap) measured
-/// faster fused, every other method faster split (a choice by measurement only: the commit
-/// messages of this file have the figures).
-const fn fused(i: usize) -> bool {
-    CUBE_METHODS[i].kinks_on_diagonals
+    (face, a.0, b.0)
 }
 
 /// The forward's second step for method `I`: the face's gnomonic point -> its map point
@@ -287,7 +289,7 @@ const fn fused(i: usize) -> bool {
 #[inline(always)]
 fn face_lane<const I: usize>(c: f64, s: f64, t: f64) -> (f64, f64) {
     let method: CubeMethod = const { CUBE_METHODS[I].method };
-    if const { CUBE_METHODS[I].own_faces || fused(I) } {
+    if const { CUBE_METHODS[I].own_faces } {
         return (s, t);
     }
     let (a, b) = method.face_forward(Lane(s), Lane(t), c);
@@ -297,56 +299,83 @@ fn face_lane<const I: usize>(c: f64, s: f64, t: f64) -> (f64, f64) {
 /// The fast pass inverse of method `I`, its first step: [`Mapping::inverse_cube`]'s operations on
 /// [`Lane`] up to the face's gnomonic point (for a method with faces of its own, the map point
 /// snapped onto the square), and whether the point needs the generic code (a face above 5, a
-/// map point outside the square by the 4-ulp rule, NaN). [`inverse_rest`] does the rest, in a
-/// loop of its own (measured faster for every method but those that [`fused`] names, which do all
-/// of it there; the figures are in the commit messages).
+/// map point outside the square by the 4-ulp rule, NaN). [`direction_lane`] and the steps after
+/// it do the rest, each in a loop of its own.
 #[inline(always)]
 fn inverse_lane<const I: usize>(c: f64, face: u8, a: f64, b: f64) -> (f64, f64, bool) {
     let method: CubeMethod = const { CUBE_METHODS[I].method };
     let odd = face > 5 || !near_square(a, b);
     let (a, b) = clamp_square(Lane(a), Lane(b));
-    let (s, t) = if const { CUBE_METHODS[I].own_faces || fused(I) } { (a, b) } else { method.face_inverse(a, b, c) };
+    let (s, t) = if const { CUBE_METHODS[I].own_faces } { (a, b) } else { method.face_inverse(a, b, c) };
     (s.0, t.0, odd)
 }
 
-/// The inverse's second step for method `I`: the face's point -> (lon, lat) in radians
-/// (north-centred, no ellipsoid: `from_centre` is the latitude's clamp, lon 0 at the poles and
-/// the longitude wrapped).
+/// The inverse's second step for method `I`: the face's point -> its direction (for a method
+/// with faces of its own, the map point -> the direction), a zero component made +0 (as
+/// `Mapping::inverse_cube_vector`).
 #[inline(always)]
-fn inverse_rest<const I: usize>(c: f64, face: u8, s: f64, t: f64) -> (f64, f64) {
+fn direction_lane<const I: usize>(c: f64, face: u8, s: f64, t: f64) -> (f64, f64, f64) {
     let method: CubeMethod = const { CUBE_METHODS[I].method };
     let (s, t) = (Lane(s), Lane(t));
     let (x, y, z) = if const { CUBE_METHODS[I].own_faces } {
         method.inverse(face, s, t, c)
-    } else if const { fused(I) } {
-        let (s, t) = method.face_inverse(s, t, c);
-        direction_select(face, s, t)
     } else {
         direction_select(face, s, t)
     };
-    // Mapping::inverse_cube_vector (a zero component made +0) and from_centre
-    let (x, y, z) = (x + Lane(0.0), y + Lane(0.0), z + Lane(0.0));
-    let h = x.hypot(y);
-    let lat = clamp_lat(z.atan2(h));
-    let lon = Lane(pick(mask(h.0 == 0.0), 0.0, y.atan2(x).0));
-    let pole = mask(lat.0.abs() == FRAC_PI_2);
-    (pick(pole, 0.0, wrap_lon(lon).0), lat.0)
+    (x.0 + 0.0, y.0 + 0.0, z.0 + 0.0)
 }
 
-/// The two passes of the forward over one chunk (at most [`CHUNK`] points): `fast` for every
-/// point, `then` on its result (in place), then `exact` for the flagged ones.
+/// The third step (the same for every method): the latitude of a direction in radians, clamped
+/// (north-centred, no ellipsoid: `from_centre`), and the direction's distance from the axis.
 #[inline(always)]
-fn forward_chunk<F, G, E>(lon: &[f64], lat: &[f64], face: &mut [u8], x: &mut [f64], y: &mut [f64], fast: &F, then: &G, exact: &E)
+fn latitude_lane(x: f64, y: f64, z: f64) -> (f64, f64) {
+    let h = Lane(x).hypot(Lane(y));
+    (clamp_lat(Lane(z).atan2(h)).0, h.0)
+}
+
+/// The fourth step: the longitude, 0 on the axis and at the poles, wrapped into (-pi, pi].
+#[inline(always)]
+fn longitude_of(x: f64, y: f64, h: f64, lat: f64) -> f64 {
+    let lon = Lane(pick(mask(h == 0.0), 0.0, atan2_nofallback(y, x)));
+    pick(mask(lat.abs() == FRAC_PI_2), 0.0, wrap_lon(lon).0)
+}
+
+/// The points of one block of the fast passes: small enough that its intermediate arrays stay in
+/// the first-level cache, large enough that each step's loop runs long.
+const BLOCK: usize = 256;
+
+/// The passes of the forward over one chunk (at most [`CHUNK`] points), block by block: `vector`
+/// for every point of the block (into the block's arrays), [`vector_lane`] on its result, `fast`
+/// on that, `then` on that (in place), then `exact` for the flagged points. Each step is a loop of
+/// its own: one loop of all of them holds more operations than the CPU's reorder window, so its
+/// long dependency chains (sine and cosine, face, division) run one point after another; short
+/// loops overlap several points' chains.
+#[inline(always)]
+fn forward_chunk<V, F, G, E>(lon: &[f64], lat: &[f64], face: &mut [u8], x: &mut [f64], y: &mut [f64], vector: &V, fast: &F, then: &G, exact: &E)
 where
-    F: Fn(f64, f64) -> (u8, f64, f64, bool),
+    V: Fn(f64, f64) -> (f64, f64, f64, bool),
+    F: Fn(f64, f64, f64) -> (u8, f64, f64),
     G: Fn(f64, f64) -> (f64, f64),
     E: Fn(f64, f64) -> (u8, f64, f64),
 {
     let n = lon.len().min(lat.len()).min(face.len()).min(x.len()).min(y.len());
     let mut flags = [false; CHUNK];
     let flags = &mut flags[..n];
-    for i in 0..n {
-        (face[i], x[i], y[i], flags[i]) = fast(lon[i], lat[i]);
+    let (mut vx, mut vy, mut vz) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+    for start in (0..n).step_by(BLOCK) {
+        let k = BLOCK.min(n - start);
+        let (lon, lat, flags) = (&lon[start..start + k], &lat[start..start + k], &mut flags[start..start + k]);
+        let (vx, vy, vz) = (&mut vx[..k], &mut vy[..k], &mut vz[..k]);
+        for i in 0..k {
+            (vx[i], vy[i], vz[i], flags[i]) = vector(lon[i], lat[i]);
+        }
+        for i in 0..k {
+            (vx[i], vy[i], vz[i]) = vector_lane(vx[i], vy[i], vz[i]);
+        }
+        let (face, x, y) = (&mut face[start..start + k], &mut x[start..start + k], &mut y[start..start + k]);
+        for i in 0..k {
+            (face[i], x[i], y[i]) = fast(vx[i], vy[i], vz[i]);
+        }
     }
     for i in 0..n {
         (x[i], y[i]) = then(x[i], y[i]);
@@ -358,23 +387,41 @@ where
     }
 }
 
-/// The two passes of the inverse over one chunk: `fast`, `then` on its result (in place), then
-/// `exact` for the flagged points.
+/// The passes of the inverse over one chunk, block by block as [`forward_chunk`]: `fast` for
+/// every point of the block, `direction` on its result, [`latitude_lane`] and [`longitude_of`]
+/// on that, `out` on the (lon, lat) (the degrees), then `exact` for the flagged points.
 #[inline(always)]
-fn inverse_chunk<F, G, E>(face: &[u8], x: &[f64], y: &[f64], lon: &mut [f64], lat: &mut [f64], fast: &F, then: &G, exact: &E)
+fn inverse_chunk<F, D, O, E>(face: &[u8], x: &[f64], y: &[f64], lon: &mut [f64], lat: &mut [f64], fast: &F, direction: &D, out: &O, exact: &E)
 where
     F: Fn(u8, f64, f64) -> (f64, f64, bool),
-    G: Fn(u8, f64, f64) -> (f64, f64),
+    D: Fn(u8, f64, f64) -> (f64, f64, f64),
+    O: Fn(f64, f64) -> (f64, f64),
     E: Fn(u8, f64, f64) -> (f64, f64),
 {
     let n = face.len().min(x.len()).min(y.len()).min(lon.len()).min(lat.len());
     let mut flags = [false; CHUNK];
     let flags = &mut flags[..n];
-    for i in 0..n {
-        (lon[i], lat[i], flags[i]) = fast(face[i], x[i], y[i]);
-    }
-    for i in 0..n {
-        (lon[i], lat[i]) = then(face[i], lon[i], lat[i]);
+    let (mut vx, mut vy, mut vz) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+    for start in (0..n).step_by(BLOCK) {
+        let k = BLOCK.min(n - start);
+        let (face, x, y, flags) = (&face[start..start + k], &x[start..start + k], &y[start..start + k], &mut flags[start..start + k]);
+        let (vx, vy, vz) = (&mut vx[..k], &mut vy[..k], &mut vz[..k]);
+        for i in 0..k {
+            (vx[i], vy[i], flags[i]) = fast(face[i], x[i], y[i]);
+        }
+        for i in 0..k {
+            (vx[i], vy[i], vz[i]) = direction(face[i], vx[i], vy[i]);
+        }
+        let (lon, lat) = (&mut lon[start..start + k], &mut lat[start..start + k]);
+        for i in 0..k {
+            (lat[i], lon[i]) = latitude_lane(vx[i], vy[i], vz[i]);
+        }
+        for i in 0..k {
+            lon[i] = longitude_of(vx[i], vy[i], lon[i], lat[i]);
+        }
+        for i in 0..k {
+            (lon[i], lat[i]) = out(lon[i], lat[i]);
+        }
     }
     for i in 0..n {
         if flags[i] {
@@ -389,13 +436,14 @@ where
 /// The CPU must have AVX2 and FMA ([`simd::avx2`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn forward_chunk_avx2<F, G, E>(lon: &[f64], lat: &[f64], face: &mut [u8], x: &mut [f64], y: &mut [f64], fast: &F, then: &G, exact: &E)
+unsafe fn forward_chunk_avx2<V, F, G, E>(lon: &[f64], lat: &[f64], face: &mut [u8], x: &mut [f64], y: &mut [f64], vector: &V, fast: &F, then: &G, exact: &E)
 where
-    F: Fn(f64, f64) -> (u8, f64, f64, bool),
+    V: Fn(f64, f64) -> (f64, f64, f64, bool),
+    F: Fn(f64, f64, f64) -> (u8, f64, f64),
     G: Fn(f64, f64) -> (f64, f64),
     E: Fn(f64, f64) -> (u8, f64, f64),
 {
-    forward_chunk(lon, lat, face, x, y, fast, then, exact)
+    forward_chunk(lon, lat, face, x, y, vector, fast, then, exact)
 }
 
 /// [`inverse_chunk`] compiled for AVX2 + FMA.
@@ -404,19 +452,26 @@ where
 /// The CPU must have AVX2 and FMA ([`simd::avx2`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn inverse_chunk_avx2<F, G, E>(face: &[u8], x: &[f64], y: &[f64], lon: &mut [f64], lat: &mut [f64], fast: &F, then: &G, exact: &E)
+unsafe fn inverse_chunk_avx2<F, D, O, E>(face: &[u8], x: &[f64], y: &[f64], lon: &mut [f64], lat: &mut [f64], fast: &F, direction: &D, out: &O, exact: &E)
 where
     F: Fn(u8, f64, f64) -> (f64, f64, bool),
-    G: Fn(u8, f64, f64) -> (f64, f64),
+    D: Fn(u8, f64, f64) -> (f64, f64, f64),
+    O: Fn(f64, f64) -> (f64, f64),
     E: Fn(u8, f64, f64) -> (f64, f64),
 {
-    inverse_chunk(face, x, y, lon, lat, fast, then, exact)
+    inverse_chunk(face, x, y, lon, lat, fast, direction, out, exact)
 }
 
 /// The closure itself, in an argument position where it can carry `#[inline(always)]` (as
 /// `super::hemi::inlined`): the fast pass must inline into the loop for it to vectorise.
 #[inline(always)]
-fn fwd_inlined<F: Fn(f64, f64) -> (u8, f64, f64, bool)>(f: F) -> F {
+fn vec_inlined<F: Fn(f64, f64) -> (f64, f64, f64, bool)>(f: F) -> F {
+    f
+}
+
+/// [`vec_inlined`] for the forward's face step.
+#[inline(always)]
+fn fwd_inlined<F: Fn(f64, f64, f64) -> (u8, f64, f64)>(f: F) -> F {
     f
 }
 
@@ -428,7 +483,7 @@ fn two_inlined<F: Fn(f64, f64) -> (f64, f64)>(f: F) -> F {
 
 /// [`fwd_inlined`] for the inverse's second step.
 #[inline(always)]
-fn rest_inlined<F: Fn(u8, f64, f64) -> (f64, f64)>(f: F) -> F {
+fn dir_inlined<F: Fn(u8, f64, f64) -> (f64, f64, f64)>(f: F) -> F {
     f
 }
 
@@ -442,11 +497,12 @@ fn inv_inlined<F: Fn(u8, f64, f64) -> (f64, f64, bool)>(f: F) -> F {
 /// spherical `cube/` mapping of that method, `c` its parameter.
 fn forward_kernel<const I: usize>(m: &Mapping, c: f64, lon: &[f64], lat: &[f64], face: &mut [u8], x: &mut [f64], y: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
     let exact = |p: f64, q: f64| forward_point(m, p, q);
-    let radians = fwd_inlined(#[inline(always)] |p: f64, q: f64| forward_lane::<I>(c, p, q));
-    let deg = fwd_inlined(#[inline(always)] |p: f64, q: f64| {
+    let radians = vec_inlined(#[inline(always)] |p: f64, q: f64| longitude_lane(p, q));
+    let deg = vec_inlined(#[inline(always)] |p: f64, q: f64| {
         let (p, q) = sphere_in(p, q, true);
-        forward_lane::<I>(c, p, q)
+        longitude_lane(p, q)
     });
+    let fast = fwd_inlined(#[inline(always)] |x: f64, y: f64, z: f64| forward_lane::<I>(c, x, y, z));
     let deg_exact = |p: f64, q: f64| {
         let (p, q) = sphere_in(p, q, true);
         forward_point(m, p, q)
@@ -458,17 +514,17 @@ fn forward_kernel<const I: usize>(m: &Mapping, c: f64, lon: &[f64], lat: &[f64],
             // SAFETY: the CPU has AVX2 and FMA, checked at run time.
             unsafe {
                 if degrees {
-                    forward_chunk_avx2(lon, lat, face, x, y, &deg, &then, &deg_exact)
+                    forward_chunk_avx2(lon, lat, face, x, y, &deg, &fast, &then, &deg_exact)
                 } else {
-                    forward_chunk_avx2(lon, lat, face, x, y, &radians, &then, &exact)
+                    forward_chunk_avx2(lon, lat, face, x, y, &radians, &fast, &then, &exact)
                 }
             }
             return;
         }
         if degrees {
-            forward_chunk(lon, lat, face, x, y, &deg, &then, &deg_exact)
+            forward_chunk(lon, lat, face, x, y, &deg, &fast, &then, &deg_exact)
         } else {
-            forward_chunk(lon, lat, face, x, y, &radians, &then, &exact)
+            forward_chunk(lon, lat, face, x, y, &radians, &fast, &then, &exact)
         }
     })
 }
@@ -477,11 +533,9 @@ fn forward_kernel<const I: usize>(m: &Mapping, c: f64, lon: &[f64], lat: &[f64],
 fn inverse_kernel<const I: usize>(m: &Mapping, c: f64, face: &[u8], x: &[f64], y: &[f64], lon: &mut [f64], lat: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
     let exact = |f: u8, a: f64, b: f64| inverse_point(m, f, a, b);
     let fast = inv_inlined(#[inline(always)] |f: u8, a: f64, b: f64| inverse_lane::<I>(c, f, a, b));
-    let rest = rest_inlined(#[inline(always)] |f: u8, s: f64, t: f64| inverse_rest::<I>(c, f, s, t));
-    let rest_deg = rest_inlined(#[inline(always)] |f: u8, s: f64, t: f64| {
-        let (p, q) = inverse_rest::<I>(c, f, s, t);
-        sphere_out(p, q, true)
-    });
+    let direction = dir_inlined(#[inline(always)] |f: u8, s: f64, t: f64| direction_lane::<I>(c, f, s, t));
+    let radians = two_inlined(#[inline(always)] |p: f64, q: f64| (p, q));
+    let deg = two_inlined(#[inline(always)] |p: f64, q: f64| sphere_out(p, q, true));
     let deg_exact = |f: u8, a: f64, b: f64| {
         let (p, q) = inverse_point(m, f, a, b);
         sphere_out(p, q, true)
@@ -492,17 +546,17 @@ fn inverse_kernel<const I: usize>(m: &Mapping, c: f64, face: &[u8], x: &[f64], y
             // SAFETY: the CPU has AVX2 and FMA, checked at run time.
             unsafe {
                 if degrees {
-                    inverse_chunk_avx2(face, x, y, lon, lat, &fast, &rest_deg, &deg_exact)
+                    inverse_chunk_avx2(face, x, y, lon, lat, &fast, &direction, &deg, &deg_exact)
                 } else {
-                    inverse_chunk_avx2(face, x, y, lon, lat, &fast, &rest, &exact)
+                    inverse_chunk_avx2(face, x, y, lon, lat, &fast, &direction, &radians, &exact)
                 }
             }
             return;
         }
         if degrees {
-            inverse_chunk(face, x, y, lon, lat, &fast, &rest_deg, &deg_exact)
+            inverse_chunk(face, x, y, lon, lat, &fast, &direction, &deg, &deg_exact)
         } else {
-            inverse_chunk(face, x, y, lon, lat, &fast, &rest, &exact)
+            inverse_chunk(face, x, y, lon, lat, &fast, &direction, &radians, &exact)
         }
     })
 }

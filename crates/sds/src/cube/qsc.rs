@@ -43,66 +43,72 @@ use crate::real::Real;
 const CENTRE_DX: f64 = 1.3065629648763766;
 /// dy/dt at the centre on the axis: CENTRE_DX (12/pi) (1 - 1/sqrt 2).
 const CENTRE_DY: f64 = CENTRE_DX * (12.0 / PI) * (1.0 - FRAC_1_SQRT_2);
+/// sin(pi/8) and cos(pi/8), sqrt(2 -+ sqrt 2) / 2 (the tests check them against the libm).
+const SIN_PI_8: f64 = 0.3826834323650898;
+const COS_PI_8: f64 = 0.9238795325112867;
 
 /// The quarter |s| >= |t| of the face (s the major coordinate).
+/// The quarter |s| >= |t| of a face. Every case is computed and the answer selected (the centre
+/// s = 0, the edge |s| = 1, the diagonal |s| = |t|), so the slice kernels' loops vectorise;
+/// the selected value is the same as with branches.
 #[inline(always)]
 fn forward_quarter<T: Real>(s: T, t: T) -> (T, T) {
     let (sa, ta) = (s.value().abs(), t.value().abs());
-    if sa == 0.0 {
-        // the centre: the one-sided linear map along the axis (its value is exact)
-        return (s.scale(CENTRE_DX), t.scale(CENTRE_DY));
-    }
     let one = T::cst(1.0);
     let omega = t / s;
     let n = (one + s.sq() + t.sq()).sqrt();
     let q = (T::cst(2.0) + omega.sq()).sqrt();
-    let mut x = s * (q * (q + one) / (n * (n + one))).sqrt();
-    if sa == 1.0 {
-        x = snapped(x, s.value());
-    }
+    let x = s * (q * (q + one) / (n * (n + one))).sqrt();
+    let x = if sa == 1.0 { snapped(x, s.value()) } else { x };
     // atan(omega) - asin(omega / sqrt(2 (1 + omega^2))) as one atan (no cancellation)
     let w2 = omega.sq();
-    let mut r = (omega * (one + w2) / ((q + one) * (q + w2)))
-        .atan()
-        .scale(12.0 / PI);
-    if sa == ta {
-        r = snapped(r, omega.value().signum());
+    let r = (omega * (one + w2) / ((q + one) * (q + w2))).atan().scale(12.0 / PI);
+    let r = if sa == ta { snapped(r, omega.value().signum()) } else { r };
+    let y = x * r;
+    if sa == 0.0 {
+        // the centre: the one-sided linear map along the axis (its value is exact)
+        (s.scale(CENTRE_DX), t.scale(CENTRE_DY))
+    } else {
+        (x, y)
     }
-    (x, x * r)
 }
 
-/// The quarter |x| >= |y| of the map square back to the gnomonic point.
+/// The quarter |x| >= |y| of the map square back to the gnomonic point, with selects as
+/// [`forward_quarter`].
 #[inline(always)]
 fn inverse_quarter<T: Real>(x: T, y: T) -> (T, T) {
     let (xa, ya) = (x.value().abs(), y.value().abs());
-    if xa == 0.0 {
-        return (x.scale(1.0 / CENTRE_DX), y.scale(1.0 / CENTRE_DY));
-    }
     let one = T::cst(1.0);
-    // omega = sin b / (cos b - cos(pi/4)), the difference as 2 sin(pi/8 + b/2) sin(pi/8 - b/2)
+    // omega = sin b / (cos b - cos(pi/4)), the difference as 2 sin(pi/8 + b/2) sin(pi/8 - b/2);
+    // with (sh, ch) = (sin, cos)(b/2): sin b = 2 sh ch, and sin(pi/8 +- b/2) = S8 ch +- C8 sh,
+    // each at least sin(pi/12) for |b| <= pi/12 (nothing cancels)
     let b = (y / x).scale(PI / 12.0);
-    let half = b.scale(0.5);
-    let mut omega =
-        b.sin() / ((T::cst(PI / 8.0) + half).sin() * (T::cst(PI / 8.0) - half).sin()).scale(2.0);
-    if xa == ya {
-        omega = snapped(omega, (y.value() / x.value()).signum());
-    }
+    let (sh, ch) = b.scale(0.5).sin_cos();
+    let (s8, c8) = (ch.scale(SIN_PI_8), sh.scale(COS_PI_8));
+    let omega = sh * ch / ((s8 + c8) * (s8 - c8));
+    let omega = if xa == ya { snapped(omega, (y.value() / x.value()).signum()) } else { omega };
     let q = (T::cst(2.0) + omega.sq()).sqrt();
     let d = x.sq() * (one - one / q);
-    let mut s = x * ((T::cst(2.0) - d) / (q * (q + one))).sqrt() / (one - d);
-    if xa == 1.0 {
-        s = snapped(s, x.value());
+    let s = x * ((T::cst(2.0) - d) / (q * (q + one))).sqrt() / (one - d);
+    let s = if xa == 1.0 { snapped(s, x.value()) } else { s };
+    let t = omega * s;
+    if xa == 0.0 {
+        (x.scale(1.0 / CENTRE_DX), y.scale(1.0 / CENTRE_DY))
+    } else {
+        (s, t)
     }
-    (s, omega * s)
 }
 
-/// The face's gnomonic point -> the map point.
+/// The face's gnomonic point -> the map point: the quarter of the larger coordinate, by
+/// swapping the roles.
 #[inline(always)]
 pub fn forward<T: Real>(s: T, t: T) -> (T, T) {
-    if s.value().abs() >= t.value().abs() {
-        forward_quarter(s, t)
+    let swap = !(s.value().abs() >= t.value().abs());
+    let (a, b) = if swap { (t, s) } else { (s, t) };
+    let (x, y) = forward_quarter(a, b);
+    if swap {
+        (y, x)
     } else {
-        let (y, x) = forward_quarter(t, s);
         (x, y)
     }
 }
@@ -110,10 +116,12 @@ pub fn forward<T: Real>(s: T, t: T) -> (T, T) {
 /// The map point -> the face's gnomonic point.
 #[inline(always)]
 pub fn inverse<T: Real>(x: T, y: T) -> (T, T) {
-    if x.value().abs() >= y.value().abs() {
-        inverse_quarter(x, y)
+    let swap = !(x.value().abs() >= y.value().abs());
+    let (a, b) = if swap { (y, x) } else { (x, y) };
+    let (s, t) = inverse_quarter(a, b);
+    if swap {
+        (t, s)
     } else {
-        let (t, s) = inverse_quarter(y, x);
         (s, t)
     }
 }
@@ -129,6 +137,8 @@ mod tests {
         assert!((CENTRE_DX - ((2.0 + 2f64.sqrt()) / 2.0).sqrt()).abs() < 1e-16);
         // equal area at the centre: the product of the axis derivatives is 6/pi
         assert!((CENTRE_DX * CENTRE_DY - 6.0 / PI).abs() < 1e-15);
+        assert_eq!(SIN_PI_8, (PI / 8.0).sin());
+        assert_eq!(COS_PI_8, (PI / 8.0).cos());
     }
 
     #[test]
@@ -142,7 +152,8 @@ mod tests {
             let (s1, t1) = inverse(x, y);
             worst = worst.max((s1 - s).abs()).max((t1 - t).abs());
         }
-        assert!(worst < 1e-15, "{worst:e}");
+        // about 5 ulps: the inverse's denominator as a product of sums (one sin_cos for three sines)
+        assert!(worst < 2e-15, "{worst:e}");
     }
 
     #[test]

@@ -57,7 +57,7 @@ fn with_value<T: Real>(t: T, exact: f64) -> T {
 /// sin and cos of a longitude, exact where the f64 value (wrapped into (-pi, pi]) is 0, +-pi/2
 /// or pi: those are the fold's axes, whose points must land exactly on them.
 #[inline(always)]
-fn sin_cos_lon<T: Real>(lon: T) -> (T, T) {
+pub(crate) fn sin_cos_lon<T: Real>(lon: T) -> (T, T) {
     let (s, c) = lon.sin_cos();
     let l = wrap_lon(lon.value());
     if l == 0.0 {
@@ -78,6 +78,12 @@ fn sin_cos_lon<T: Real>(lon: T) -> (T, T) {
 #[inline(always)]
 pub fn lonlat_to_vector<T: Real>(lon: T, lat: T) -> (T, T, T) {
     let (sl, cl) = sin_cos_lon(lon);
+    vector_of(sl, cl, lat)
+}
+
+/// [`lonlat_to_vector`] from the longitude's sine and cosine ([`sin_cos_lon`]) and the latitude.
+#[inline(always)]
+pub(crate) fn vector_of<T: Real>(sl: T, cl: T, lat: T) -> (T, T, T) {
     let (sp, cp) = lat.sin_cos();
     let cp = if lat.value().abs() == FRAC_PI_2 { with_value(cp, 0.0) } else { cp };
     let sp = if lat.value() == 0.0 { with_value(sp, 0.0) } else { sp };
