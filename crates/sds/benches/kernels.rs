@@ -9,7 +9,8 @@
 //!
 //! `--cube` adds every cube method of the catalogue (`cube/NAME` for each row of
 //! `sds::cube::CUBE_METHODS`): their `forward_cube_*` and `inverse_cube_*` slices, points
-//! (face, x, y).
+//! (face, x, y), in f64 and f32 from and to (lon, lat), and (dtype `xyz`) from and to unit
+//! vectors (`forward_cube_xyz_f64` / `inverse_cube_xyz_f64`).
 //!
 //! - one thread: the kernel inside a 1-thread rayon pool, over a `--block`-point array (default
 //!   2^14, cache resident: this is the compute speed, comparable to a per-point loop in C++), and
@@ -111,6 +112,8 @@ enum Dir {
 enum Ty {
     F64,
     F32,
+    /// a cube mapping's unit-vector slices (`forward_cube_xyz_f64` / `inverse_cube_xyz_f64`)
+    Xyz,
 }
 
 fn run(m: &Mapping, dir: Dir, ty: Ty, a: &[f64], b: &[f64]) -> impl FnMut() {
@@ -123,6 +126,15 @@ fn run(m: &Mapping, dir: Dir, ty: Ty, a: &[f64], b: &[f64]) -> impl FnMut() {
     // a cube mapping's points are (face, x, y): its own slices
     let cube = m.codomain() == Domain::Cube;
     let mut faces = if cube { cube_faces(n, 0xcbe) } else { Vec::new() };
+    // the forward's unit vectors: the sphere points' directions
+    let (vx, vy, vz): (Vec<f64>, Vec<f64>, Vec<f64>) = match (cube, ty, dir) {
+        (true, Ty::Xyz, Dir::Forward) => {
+            let v: Vec<(f64, f64, f64)> = a.iter().zip(&b).map(|(&p, &q)| sds::batch::lonlat_to_xyz(p, q)).collect();
+            (v.iter().map(|t| t.0).collect(), v.iter().map(|t| t.1).collect(), v.iter().map(|t| t.2).collect())
+        }
+        _ => (Vec::new(), Vec::new(), Vec::new()),
+    };
+    let mut o3 = vec![0f64; if cube { n } else { 0 }];
     move || {
         let r = match (dir, ty, cube) {
             (Dir::Forward, Ty::F64, false) => m.forward_f64(&a, &b, &mut o1, &mut o2, false),
@@ -133,9 +145,12 @@ fn run(m: &Mapping, dir: Dir, ty: Ty, a: &[f64], b: &[f64]) -> impl FnMut() {
             (Dir::Inverse, Ty::F64, true) => m.inverse_cube_f64(&faces, &a, &b, &mut o1, &mut o2, false),
             (Dir::Forward, Ty::F32, true) => m.forward_cube_f32(&a32, &b32, &mut faces, &mut p1, &mut p2, false),
             (Dir::Inverse, Ty::F32, true) => m.inverse_cube_f32(&faces, &a32, &b32, &mut p1, &mut p2, false),
+            (Dir::Forward, Ty::Xyz, true) => m.forward_cube_xyz_f64(&vx, &vy, &vz, &mut faces, &mut o1, &mut o2),
+            (Dir::Inverse, Ty::Xyz, true) => m.inverse_cube_xyz_f64(&faces, &a, &b, &mut o1, &mut o2, &mut o3),
+            (_, Ty::Xyz, false) => unreachable!("unit-vector rows are cube rows only"),
         };
         r.unwrap();
-        std::hint::black_box((&o1, &o2, &p1, &p2, &faces));
+        std::hint::black_box((&o1, &o2, &o3, &p1, &p2, &faces));
     }
 }
 
@@ -192,8 +207,10 @@ fn main() {
                 Dir::Inverse => m.codomain(),
             };
             let (a, b) = points(dom, o.n.max(o.block), 0x5d5 + spec.len() as u64);
-            for ty in [Ty::F64, Ty::F32] {
+            let types: &[Ty] = if m.codomain() == Domain::Cube { &[Ty::F64, Ty::F32, Ty::Xyz] } else { &[Ty::F64, Ty::F32] };
+            for &ty in types {
                 let mut cases: Vec<(usize, usize)> = vec![(1, o.block), (1, o.n), (all, o.n)];
+                cases.dedup();
                 if o.sweep {
                     cases = (8..=21).step_by(1).flat_map(|e| [(1, 1usize << e), (all, 1usize << e)]).collect();
                 }
@@ -214,6 +231,7 @@ fn main() {
                         match ty {
                             Ty::F64 => "f64",
                             Ty::F32 => "f32",
+                            Ty::Xyz => "xyz",
                         },
                         n as f64 / med / 1e6
                     );

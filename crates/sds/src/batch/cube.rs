@@ -561,23 +561,186 @@ fn inverse_kernel<const I: usize>(m: &Mapping, c: f64, face: &[u8], x: &[f64], y
     })
 }
 
-type ForwardKernel = fn(&Mapping, f64, &[f64], &[f64], &mut [u8], &mut [f64], &mut [f64], bool) -> Result<(), LengthMismatch>;
-type InverseKernel = fn(&Mapping, f64, &[u8], &[f64], &[f64], &mut [f64], &mut [f64], bool) -> Result<(), LengthMismatch>;
+/// The fast pass forward of a direction (x, y, z): does it need the generic code? Non-finite
+/// components, the zero vector, and a largest component beyond 2^+-500 (where the methods'
+/// squares and the branch-free functions' ranges could fail) do.
+#[inline(always)]
+fn odd_direction(x: f64, y: f64, z: f64) -> bool {
+    let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
+    // each component on its own: f64::max would pass a NaN over
+    !(ax <= HUGE_RANGE.1 && ay <= HUGE_RANGE.1 && az <= HUGE_RANGE.1) || ax.max(ay).max(az) < HUGE_RANGE.0
+}
+
+/// The range of the largest component that [`odd_direction`] leaves to the fast pass.
+const HUGE_RANGE: (f64, f64) = (3.054936363499605e-151, 3.273390607896142e150); // 2^-500, 2^500
+
+/// The passes of the forward of directions over one chunk: `fast` for every point (with
+/// [`odd_direction`]'s flag), `then` on its result (in place), then `exact` for the flagged ones.
+#[inline(always)]
+fn forward_xyz_chunk<F, G, E>(x: &[f64], y: &[f64], z: &[f64], face: &mut [u8], a: &mut [f64], b: &mut [f64], fast: &F, then: &G, exact: &E)
+where
+    F: Fn(f64, f64, f64) -> (u8, f64, f64),
+    G: Fn(f64, f64) -> (f64, f64),
+    E: Fn(f64, f64, f64) -> (u8, f64, f64),
+{
+    let n = x.len().min(y.len()).min(z.len()).min(face.len()).min(a.len()).min(b.len());
+    let mut flags = [false; CHUNK];
+    let flags = &mut flags[..n];
+    for i in 0..n {
+        (face[i], a[i], b[i]) = fast(x[i], y[i], z[i]);
+        flags[i] = odd_direction(x[i], y[i], z[i]);
+    }
+    for i in 0..n {
+        (a[i], b[i]) = then(a[i], b[i]);
+    }
+    for i in 0..n {
+        if flags[i] {
+            (face[i], a[i], b[i]) = exact(x[i], y[i], z[i]);
+        }
+    }
+}
+
+/// The inverse to unit vectors over one chunk: `fast` for every point, `unit` on its result,
+/// then `exact` for the flagged points.
+#[inline(always)]
+fn inverse_xyz_chunk<F, U, E>(face: &[u8], a: &[f64], b: &[f64], ox: &mut [f64], oy: &mut [f64], oz: &mut [f64], fast: &F, unit: &U, exact: &E)
+where
+    F: Fn(u8, f64, f64) -> (f64, f64, bool),
+    U: Fn(u8, f64, f64) -> (f64, f64, f64),
+    E: Fn(u8, f64, f64) -> (f64, f64, f64),
+{
+    let n = face.len().min(a.len()).min(b.len()).min(ox.len()).min(oy.len()).min(oz.len());
+    let mut flags = [false; CHUNK];
+    let flags = &mut flags[..n];
+    for i in 0..n {
+        (ox[i], oy[i], flags[i]) = fast(face[i], a[i], b[i]);
+    }
+    for i in 0..n {
+        (ox[i], oy[i], oz[i]) = unit(face[i], ox[i], oy[i]);
+    }
+    for i in 0..n {
+        if flags[i] {
+            (ox[i], oy[i], oz[i]) = exact(face[i], a[i], b[i]);
+        }
+    }
+}
+
+/// [`forward_xyz_chunk`] compiled for AVX2 + FMA.
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA ([`simd::avx2`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn forward_xyz_chunk_avx2<F, G, E>(x: &[f64], y: &[f64], z: &[f64], face: &mut [u8], a: &mut [f64], b: &mut [f64], fast: &F, then: &G, exact: &E)
+where
+    F: Fn(f64, f64, f64) -> (u8, f64, f64),
+    G: Fn(f64, f64) -> (f64, f64),
+    E: Fn(f64, f64, f64) -> (u8, f64, f64),
+{
+    forward_xyz_chunk(x, y, z, face, a, b, fast, then, exact)
+}
+
+/// [`inverse_xyz_chunk`] compiled for AVX2 + FMA.
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA ([`simd::avx2`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn inverse_xyz_chunk_avx2<F, U, E>(face: &[u8], a: &[f64], b: &[f64], ox: &mut [f64], oy: &mut [f64], oz: &mut [f64], fast: &F, unit: &U, exact: &E)
+where
+    F: Fn(u8, f64, f64) -> (f64, f64, bool),
+    U: Fn(u8, f64, f64) -> (f64, f64, f64),
+    E: Fn(u8, f64, f64) -> (f64, f64, f64),
+{
+    inverse_xyz_chunk(face, a, b, ox, oy, oz, fast, unit, exact)
+}
+
+/// The face's point -> the unit vector (the direction of [`direction_lane`] without its +0,
+/// divided by its length), as `inverse_cube_xyz_f64`'s generic loop.
+#[inline(always)]
+fn unit_lane<const I: usize>(c: f64, face: u8, s: f64, t: f64) -> (f64, f64, f64) {
+    let method: CubeMethod = const { CUBE_METHODS[I].method };
+    let (s, t) = (Lane(s), Lane(t));
+    let (x, y, z) = if const { CUBE_METHODS[I].own_faces } {
+        method.inverse(face, s, t, c)
+    } else {
+        direction_select(face, s, t)
+    };
+    let n = x.hypot(y).hypot(z);
+    ((x / n).0, (y / n).0, (z / n).0)
+}
+
+/// The forward slice kernel of method `I` for directions (north-centred, no ellipsoid).
+fn forward_xyz_kernel<const I: usize>(c: f64, x: &[f64], y: &[f64], z: &[f64], face: &mut [u8], a: &mut [f64], b: &mut [f64]) -> Result<(), LengthMismatch> {
+    let method: CubeMethod = const { CUBE_METHODS[I].method };
+    let exact = |p: f64, q: f64, r: f64| {
+        let (f, Fast(u), Fast(v)) = method.forward(Fast(p), Fast(q), Fast(r), c);
+        (f, u, v)
+    };
+    let fast = fwd_inlined(#[inline(always)] |p: f64, q: f64, r: f64| forward_lane::<I>(c, p, q, r));
+    let then = two_inlined(#[inline(always)] |s: f64, t: f64| face_lane::<I>(c, s, t));
+    run3(x, y, z, face, a, b, |x, y, z, face, a, b| {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
+            unsafe { forward_xyz_chunk_avx2(x, y, z, face, a, b, &fast, &then, &exact) };
+            return;
+        }
+        forward_xyz_chunk(x, y, z, face, a, b, &fast, &then, &exact)
+    })
+}
+
+/// The inverse slice kernel of method `I` to unit vectors.
+fn inverse_xyz_kernel<const I: usize>(c: f64, face: &[u8], a: &[f64], b: &[f64], ox: &mut [f64], oy: &mut [f64], oz: &mut [f64]) -> Result<(), LengthMismatch> {
+    let method: CubeMethod = const { CUBE_METHODS[I].method };
+    let exact = |f: u8, p: f64, q: f64| match crate::domain::snap_square(p, q) {
+        Some((p, q)) if f <= 5 => {
+            let (x, y, z) = method.inverse(f, Fast(p), Fast(q), c);
+            let n = x.hypot(y).hypot(z);
+            ((x / n).0, (y / n).0, (z / n).0)
+        }
+        _ => (f64::NAN, f64::NAN, f64::NAN),
+    };
+    let fast = inv_inlined(#[inline(always)] |f: u8, p: f64, q: f64| inverse_lane::<I>(c, f, p, q));
+    let unit = dir_inlined(#[inline(always)] |f: u8, s: f64, t: f64| unit_lane::<I>(c, f, s, t));
+    run3(face, a, b, ox, oy, oz, |face, a, b, ox, oy, oz| {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
+            unsafe { inverse_xyz_chunk_avx2(face, a, b, ox, oy, oz, &fast, &unit, &exact) };
+            return;
+        }
+        inverse_xyz_chunk(face, a, b, ox, oy, oz, &fast, &unit, &exact)
+    })
+}
+
+/// One catalogue row's slice kernels.
+struct Kernels {
+    forward: fn(&Mapping, f64, &[f64], &[f64], &mut [u8], &mut [f64], &mut [f64], bool) -> Result<(), LengthMismatch>,
+    inverse: fn(&Mapping, f64, &[u8], &[f64], &[f64], &mut [f64], &mut [f64], bool) -> Result<(), LengthMismatch>,
+    forward_xyz: fn(f64, &[f64], &[f64], &[f64], &mut [u8], &mut [f64], &mut [f64]) -> Result<(), LengthMismatch>,
+    inverse_xyz: fn(f64, &[u8], &[f64], &[f64], &mut [f64], &mut [f64], &mut [f64]) -> Result<(), LengthMismatch>,
+}
 
 /// The kernels of every catalogue row, by its index (the rows themselves are not named here).
 macro_rules! kernels_by_index {
     ($($i:literal)*) => {
-        [$((forward_kernel::<$i> as ForwardKernel, inverse_kernel::<$i> as InverseKernel)),*]
+        [$(Kernels {
+            forward: forward_kernel::<$i>,
+            inverse: inverse_kernel::<$i>,
+            forward_xyz: forward_xyz_kernel::<$i>,
+            inverse_xyz: inverse_xyz_kernel::<$i>,
+        }),*]
     };
 }
-static KERNELS: [(ForwardKernel, InverseKernel); CUBE_METHODS.len()] = kernels_by_index!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14);
+static KERNELS: [Kernels; CUBE_METHODS.len()] = kernels_by_index!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14);
 
 /// The fast kernels of a mapping and its parameter: a north-centred spherical `cube/` mapping.
-fn fast_kernels(m: &Mapping) -> Option<((ForwardKernel, InverseKernel), f64)> {
+fn fast_kernels(m: &Mapping) -> Option<(&'static Kernels, f64)> {
     match m.layout {
         Layout::Cube(method, c) if m.aspect == Aspect::North && m.ellipsoid.is_none() => {
             let i = CUBE_METHODS.iter().position(|r| r.method == method)?;
-            Some((KERNELS[i], c))
+            Some((&KERNELS[i], c))
         }
         _ => None,
     }
@@ -592,8 +755,8 @@ impl Mapping {
     /// degrees if `degrees`. Out of the domain (and for a mapping of another family): face
     /// [`NO_FACE`], x and y NaN.
     pub fn forward_cube_f64(&self, lon: &[f64], lat: &[f64], face: &mut [u8], x: &mut [f64], y: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
-        if let Some(((forward, _), c)) = fast_kernels(self) {
-            return forward(self, c, lon, lat, face, x, y, degrees);
+        if let Some((k, c)) = fast_kernels(self) {
+            return (k.forward)(self, c, lon, lat, face, x, y, degrees);
         }
         let cube = self.is_cube();
         run23(lon, lat, face, x, y, |lon, lat, face, x, y| {
@@ -607,8 +770,8 @@ impl Mapping {
     /// `cube/` inverse on f64 slices: (face, x, y) -> (lon, lat), in radians or degrees. NaN for a
     /// face above 5 and a point outside the closed square.
     pub fn inverse_cube_f64(&self, face: &[u8], x: &[f64], y: &[f64], lon: &mut [f64], lat: &mut [f64], degrees: bool) -> Result<(), LengthMismatch> {
-        if let Some(((_, inverse), c)) = fast_kernels(self) {
-            return inverse(self, c, face, x, y, lon, lat, degrees);
+        if let Some((k, c)) = fast_kernels(self) {
+            return (k.inverse)(self, c, face, x, y, lon, lat, degrees);
         }
         run32(face, x, y, lon, lat, |face, x, y, lon, lat| {
             for i in 0..face.len().min(x.len()).min(y.len()).min(lon.len()).min(lat.len()) {
@@ -620,6 +783,23 @@ impl Mapping {
 
     /// `cube/` forward on f32 slices (computed in f64 from the f32 values, rounded once).
     pub fn forward_cube_f32(&self, lon: &[f32], lat: &[f32], face: &mut [u8], x: &mut [f32], y: &mut [f32], degrees: bool) -> Result<(), LengthMismatch> {
+        if let Some((k, c)) = fast_kernels(self) {
+            // the f64 kernel on the chunk's points as the loop below takes them (the same bits)
+            return run23(lon, lat, face, x, y, |lon, lat, face, x, y| {
+                let n = lon.len().min(lat.len()).min(face.len()).min(x.len()).min(y.len());
+                let mut buf = vec![0.0; 4 * n];
+                let (p, rest) = buf.split_at_mut(n);
+                let (q, rest) = rest.split_at_mut(n);
+                let (a, b) = rest.split_at_mut(n);
+                for i in 0..n {
+                    (p[i], q[i]) = sphere_in_f32(lon[i], lat[i], degrees);
+                }
+                let _ = (k.forward)(self, c, p, q, &mut face[..n], a, b, false);
+                for i in 0..n {
+                    (x[i], y[i]) = (a[i] as f32, b[i] as f32);
+                }
+            });
+        }
         let cube = self.is_cube();
         run23(lon, lat, face, x, y, |lon, lat, face, x, y| {
             for i in 0..lon.len().min(lat.len()).min(face.len()).min(x.len()).min(y.len()) {
@@ -633,10 +813,34 @@ impl Mapping {
     /// `cube/` inverse on f32 slices (the f32 map point within 4 f32 ulp of the square is on it).
     pub fn inverse_cube_f32(&self, face: &[u8], x: &[f32], y: &[f32], lon: &mut [f32], lat: &mut [f32], degrees: bool) -> Result<(), LengthMismatch> {
         let slack = crate::domain::square_slack(f32::EPSILON as f64);
+        let snap = |a: f32, b: f32| {
+            let (a, b) = (a as f64, b as f64);
+            if a.abs() <= slack && b.abs() <= slack {
+                (a.clamp(-1.0, 1.0), b.clamp(-1.0, 1.0))
+            } else {
+                (f64::NAN, f64::NAN)
+            }
+        };
+        if let Some((k, c)) = fast_kernels(self) {
+            // the f64 kernel on the chunk's points as the loop below takes them (the same bits)
+            return run32(face, x, y, lon, lat, |face, x, y, lon, lat| {
+                let n = face.len().min(x.len()).min(y.len()).min(lon.len()).min(lat.len());
+                let mut buf = vec![0.0; 4 * n];
+                let (a, rest) = buf.split_at_mut(n);
+                let (b, rest) = rest.split_at_mut(n);
+                let (p, q) = rest.split_at_mut(n);
+                for i in 0..n {
+                    (a[i], b[i]) = snap(x[i], y[i]);
+                }
+                let _ = (k.inverse)(self, c, &face[..n], a, b, p, q, degrees);
+                for i in 0..n {
+                    (lon[i], lat[i]) = (lon_f32(p[i], degrees), q[i] as f32);
+                }
+            });
+        }
         run32(face, x, y, lon, lat, |face, x, y, lon, lat| {
             for i in 0..face.len().min(x.len()).min(y.len()).min(lon.len()).min(lat.len()) {
-                let (a, b) = (x[i] as f64, y[i] as f64);
-                let (a, b) = if a.abs() <= slack && b.abs() <= slack { (a.clamp(-1.0, 1.0), b.clamp(-1.0, 1.0)) } else { (f64::NAN, f64::NAN) };
+                let (a, b) = snap(x[i], y[i]);
                 let (p, q) = inverse_point(self, face[i], a, b);
                 let (p, q) = sphere_out(p, q, degrees);
                 (lon[i], lat[i]) = (lon_f32(p, degrees), q as f32);
@@ -645,51 +849,34 @@ impl Mapping {
     }
 
     /// `cube/` forward of unit vectors (any finite non-zero vector; f64): (x, y, z) -> (face, a, b).
-    /// The zero vector and non-finite components give [`NO_FACE`] and NaN.
+    /// The zero vector and non-finite components give [`NO_FACE`] and NaN. A north-centred
+    /// spherical map takes the direction itself (no detour through (lon, lat)).
     pub fn forward_cube_xyz_f64(&self, x: &[f64], y: &[f64], z: &[f64], face: &mut [u8], a: &mut [f64], b: &mut [f64]) -> Result<(), LengthMismatch> {
-        let (cube, direct) = match self.layout {
-            Layout::Cube(m, c) if self.aspect == Aspect::North && self.ellipsoid.is_none() => (true, Some((m, c))),
-            Layout::Cube(..) => (true, None),
-            _ => (false, None),
-        };
+        if let Some((k, c)) = fast_kernels(self) {
+            return (k.forward_xyz)(c, x, y, z, face, a, b);
+        }
+        // other aspects and the ellipsoid: through (lon, lat)
+        let cube = self.is_cube();
         run3(x, y, z, face, a, b, |x, y, z, face, a, b| {
             for i in 0..x.len().min(y.len()).min(z.len()).min(face.len()).min(a.len()).min(b.len()) {
-                (face[i], a[i], b[i]) = match direct {
-                    // the direction itself: no detour through (lon, lat)
-                    Some((m, c)) => {
-                        let (f, Fast(p), Fast(q)) = m.forward(Fast(x[i]), Fast(y[i]), Fast(z[i]), c);
-                        (f, p, q)
-                    }
-                    None if cube => {
-                        let (lon, lat) = super::xyz_to_lonlat(x[i], y[i], z[i]);
-                        forward_point(self, lon, lat)
-                    }
-                    None => (NO_FACE, f64::NAN, f64::NAN),
+                (face[i], a[i], b[i]) = if cube {
+                    let (lon, lat) = super::xyz_to_lonlat(x[i], y[i], z[i]);
+                    forward_point(self, lon, lat)
+                } else {
+                    (NO_FACE, f64::NAN, f64::NAN)
                 };
             }
         })
     }
 
-    /// `cube/` inverse to unit vectors (f64): (face, a, b) -> (x, y, z), normalised.
+    /// `cube/` inverse to unit vectors (f64): (face, a, b) -> (x, y, z), normalised (a north-centred
+    /// spherical map: the face's direction divided by its length, [`crate::fastmath::hypot`]).
     pub fn inverse_cube_xyz_f64(&self, face: &[u8], a: &[f64], b: &[f64], ox: &mut [f64], oy: &mut [f64], oz: &mut [f64]) -> Result<(), LengthMismatch> {
-        let direct = match self.layout {
-            Layout::Cube(m, c) if self.aspect == Aspect::North && self.ellipsoid.is_none() => Some((m, c)),
-            _ => None,
-        };
+        if let Some((k, c)) = fast_kernels(self) {
+            return (k.inverse_xyz)(c, face, a, b, ox, oy, oz);
+        }
         run3(face, a, b, ox, oy, oz, |face, a, b, ox, oy, oz| {
             for i in 0..face.len().min(a.len()).min(b.len()).min(ox.len()).min(oy.len()).min(oz.len()) {
-                if let Some((m, c)) = direct {
-                    // the face's direction normalised: no detour through (lon, lat)
-                    (ox[i], oy[i], oz[i]) = match crate::domain::snap_square(a[i], b[i]) {
-                        Some((p, q)) if face[i] <= 5 => {
-                            let (Fast(x), Fast(y), Fast(z)) = m.inverse(face[i], Fast(p), Fast(q), c);
-                            let n = x.hypot(y).hypot(z);
-                            (x / n, y / n, z / n)
-                        }
-                        _ => (f64::NAN, f64::NAN, f64::NAN),
-                    };
-                    continue;
-                }
                 let (lon, lat) = inverse_point(self, face[i], a[i], b[i]);
                 (ox[i], oy[i], oz[i]) = if lon.is_nan() { (f64::NAN, f64::NAN, f64::NAN) } else { super::lonlat_to_xyz(lon, lat) };
             }
@@ -703,7 +890,7 @@ mod tests {
 
     use crate::cube::{direction_of, test_lcg, CUBE_METHODS, NO_FACE};
     use crate::mapping::Mapping;
-    use crate::real::Fast;
+    use crate::real::{Fast, Real};
 
     /// Bits equal, or both NaN.
     fn same(a: f64, b: f64) -> bool {
@@ -830,6 +1017,106 @@ mod tests {
                             // carries the latitude's rounding over cos(lat)
                             let tol = 8.0 * PI * f64::EPSILON / q.cos().max(1e-3);
                             assert!((q - olat[i]).abs() <= 8.0 * PI * f64::EPSILON && (dl <= tol || q.abs() > 1.57), "{spec}: libm {p} {q}, slice {} {}", olon[i], olat[i]);
+                        }
+                    }
+                }
+            }
+        }
+        super::simd::BASELINE.with(|b| b.set(false));
+    }
+
+    /// The f32 slices and the unit-vector slices, both ways, on the AVX2 copies and on the
+    /// baseline loops, against the per-point code they ran before (the scalar API on `Fast`;
+    /// for vectors the method's own `forward` and `inverse`): the same bits. The vectors: the
+    /// sphere points' directions, the cube's face centres, edges, corners and diagonals not
+    /// normalised (ties between components), +-0 components, the zero vector, tiny, subnormal,
+    /// huge and non-finite components.
+    #[test]
+    fn f32_and_vector_slices_are_the_per_point_code_to_the_bit() {
+        let (lon, lat) = sphere_points();
+        let (face, x, y) = cube_points();
+        let (mut vx, mut vy, mut vz) = (vec![], vec![], vec![]);
+        for i in 0..lon.len() {
+            let (a, b, c) = super::super::lonlat_to_xyz(lon[i], lat[i]);
+            (vx.push(a), vy.push(b), vz.push(c));
+        }
+        for f in 0..6u8 {
+            for (s, t) in [(0.0, 0.0), (1.0, 1.0), (-1.0, 1.0), (1.0, -0.5), (0.25, -1.0), (-0.0, 0.5), (0.7, 0.7)] {
+                let (a, b, c) = direction_of(f, s, t);
+                for k in [1.0, 3.5, 1e-200, 1e200] {
+                    (vx.push(a * k), vy.push(b * k), vz.push(c * k));
+                }
+            }
+        }
+        let (big, sub) = (f64::MAX, f64::from_bits(1));
+        for v in [(0.0, 0.0, 0.0), (-0.0, 0.0, -0.0), (-0.0, -0.0, 1.0), (0.0, -2.0, -0.0), (sub, 0.0, 0.0), (sub, -sub, sub), (big, big, -big), (big, 1.0, 0.0), (1e-310, 1e-310, 2e-310), (f64::NAN, 0.0, 1.0), (f64::INFINITY, 0.0, 0.0), (1.0, f64::NEG_INFINITY, 2.0)] {
+            (vx.push(v.0), vy.push(v.1), vz.push(v.2));
+        }
+        let f32s = |v: &[f64]| v.iter().map(|&a| a as f32).collect::<Vec<f32>>();
+        let (lon32, mut lat32) = (f32s(&lon), f32s(&lat));
+        lat32.extend([FRAC_PI_2 as f32, -(FRAC_PI_2 as f32), f32::from_bits((FRAC_PI_2 as f32).to_bits() + 3), f32::from_bits((FRAC_PI_2 as f32).to_bits() + 9)]);
+        let mut lon32 = lon32;
+        lon32.extend([0.5f32, 1.0, -2.0, 3.0]);
+        let (x32, y32) = (f32s(&x), f32s(&y));
+        let same32 = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        for baseline in [false, true] {
+            super::simd::BASELINE.with(|b| b.set(baseline));
+            for r in CUBE_METHODS.iter() {
+                let specs = match r.parameter {
+                    Some(p) => vec![format!("cube/{}", r.name), format!("cube/{},c={}", r.name, p.range.1)],
+                    None => vec![format!("cube/{}", r.name)],
+                };
+                for spec in specs {
+                    let m: Mapping = crate::spec::parse(&spec).unwrap();
+                    let crate::mapping::Layout::Cube(method, c) = m.layout else { unreachable!() };
+                    // vectors forward
+                    let n = vx.len();
+                    let (mut of, mut oa, mut ob) = (vec![0u8; n], vec![0f64; n], vec![0f64; n]);
+                    m.forward_cube_xyz_f64(&vx, &vy, &vz, &mut of, &mut oa, &mut ob).unwrap();
+                    for i in 0..n {
+                        let (g, Fast(a), Fast(b)) = method.forward(Fast(vx[i]), Fast(vy[i]), Fast(vz[i]), c);
+                        assert!(of[i] == g && same(oa[i], a) && same(ob[i], b), "{spec} {baseline}: forward ({}, {}, {}) -> {} {} {}, per point {g} {a} {b}", vx[i], vy[i], vz[i], of[i], oa[i], ob[i]);
+                    }
+                    // vectors inverse
+                    let n = face.len();
+                    let (mut ox, mut oy, mut oz) = (vec![0f64; n], vec![0f64; n], vec![0f64; n]);
+                    m.inverse_cube_xyz_f64(&face, &x, &y, &mut ox, &mut oy, &mut oz).unwrap();
+                    for i in 0..n {
+                        let want = match crate::domain::snap_square(x[i], y[i]) {
+                            Some((p, q)) if face[i] <= 5 => {
+                                let (a, b, c) = method.inverse(face[i], Fast(p), Fast(q), c);
+                                let h = a.hypot(b).hypot(c);
+                                ((a / h).0, (b / h).0, (c / h).0)
+                            }
+                            _ => (f64::NAN, f64::NAN, f64::NAN),
+                        };
+                        assert!(same(ox[i], want.0) && same(oy[i], want.1) && same(oz[i], want.2), "{spec} {baseline}: inverse {} {} {} -> {} {} {}, per point {want:?}", face[i], x[i], y[i], ox[i], oy[i], oz[i]);
+                    }
+                    // f32 forward and inverse, radians and degrees
+                    for degrees in [false, true] {
+                        let (lo, la): (Vec<f32>, Vec<f32>) = if degrees {
+                            (lon32.iter().map(|a| a.to_degrees()).collect(), lat32.iter().map(|a| a.to_degrees()).collect())
+                        } else {
+                            (lon32.clone(), lat32.clone())
+                        };
+                        let n = lo.len();
+                        let (mut of, mut oa, mut ob) = (vec![0u8; n], vec![0f32; n], vec![0f32; n]);
+                        m.forward_cube_f32(&lo, &la, &mut of, &mut oa, &mut ob, degrees).unwrap();
+                        for i in 0..n {
+                            let (p, q) = super::super::sphere_in_f32(lo[i], la[i], degrees);
+                            let (g, Fast(a), Fast(b)) = m.forward_cube(Fast(p), Fast(q));
+                            assert!(of[i] == g && same32(oa[i], a as f32) && same32(ob[i], b as f32), "{spec} {baseline}: f32 forward {} {} {degrees}", lo[i], la[i]);
+                        }
+                        let n = face.len();
+                        let (mut p32, mut q32) = (vec![0f32; n], vec![0f32; n]);
+                        m.inverse_cube_f32(&face, &x32, &y32, &mut p32, &mut q32, degrees).unwrap();
+                        let slack = crate::domain::square_slack(f32::EPSILON as f64);
+                        for i in 0..n {
+                            let (a, b) = (x32[i] as f64, y32[i] as f64);
+                            let (a, b) = if a.abs() <= slack && b.abs() <= slack { (a.clamp(-1.0, 1.0), b.clamp(-1.0, 1.0)) } else { (f64::NAN, f64::NAN) };
+                            let (Fast(p), Fast(q)) = m.inverse_cube(face[i], Fast(a), Fast(b));
+                            let (p, q) = super::sphere_out(p, q, degrees);
+                            assert!(same32(p32[i], super::lon_f32(p, degrees)) && same32(q32[i], q as f32), "{spec} {baseline}: f32 inverse {} {} {} {degrees}", face[i], x32[i], y32[i]);
                         }
                     }
                 }
