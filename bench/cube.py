@@ -31,6 +31,14 @@ TITLE = "## Cube maps (issue 12)"
 # PROJ's projection of the same formula, by cube method name: pairs of rows, not a list of our
 # methods (a method the catalogue does not have is skipped).
 PROJ = {"gnomonic": "gnom", "qsc": "qsc"}
+# Issue 12's floors (Mpts/s, one thread, f64, both ways), by cube method name: the issue's
+# classes (algebraic; with atan or tan; iterative forward), not a list of our methods.
+FLOORS = {("gnomonic", "forward"): 100, ("gnomonic", "inverse"): 100, ("everitt", "forward"): 100,
+          ("everitt", "inverse"): 100, ("algebraic", "forward"): 100, ("algebraic", "inverse"): 100,
+          ("poly5", "forward"): 100, ("poly5", "inverse"): 100, ("smoothstep", "forward"): 100,
+          ("smoothstep", "inverse"): 100, ("adjusted", "forward"): 40, ("adjusted", "inverse"): 40,
+          ("tangent", "forward"): 40, ("tangent", "inverse"): 40, ("qsc", "forward"): 40,
+          ("qsc", "inverse"): 40, ("outerra", "forward"): 20}
 # Face centres as PROJ's (lat_0, lon_0), faces +X, -X, +Y, -Y, +Z, -Z (docs/conventions.md).
 FACE_CENTRES = [(0, 0), (0, 180), (0, 90), (0, -90), (90, 0), (-90, 0)]
 
@@ -122,24 +130,35 @@ def section(d: dict) -> list:
     L = [TITLE, ""]
     w = L.append
     w(f"Written by bench/cube.py on {d['date']} (part of `make bench`). CPU: {d['cpu']}. Load average at the start "
-      f"{d['load_start']}, at the end {d['load_end']}. Millions of points per second (Mpts/s), one thread, f64; "
-      "Rust: a 16384-point block (cache resident), sphere points uniform on the sphere, map points uniform over "
-      "the six faces; PROJ: pyproj's `Transformer.transform` on 2^20 points uniform on the sphere (`gnom`: each "
-      "face's points through the projection centred on that face, the six calls' times added; `qsc`: one call).")
+      f"{d['load_start']}, at the end {d['load_end']}. Millions of points per second (Mpts/s), one thread, f64 unless "
+      "said; Rust: a 16384-point block (cache resident), sphere points uniform on the sphere, map points uniform over "
+      "the six faces, through the slices from and to (lon, lat) in radians (`forward_cube_f64`, `_f32`) and from and "
+      "to unit vectors (`forward_cube_xyz_f64`, `inverse_cube_xyz_f64`: a cube map's natural input in graphics, no "
+      "sine or cosine of lon and lat, no atan2 back); PROJ: pyproj's `Transformer.transform` on 2^20 points uniform "
+      "on the sphere, (lon, lat) in radians as ours (`gnom`: each face's points through the projection centred on "
+      "that face, the six calls' times added; `qsc`: one call). *Floor*: issue 12's, read on each of the two "
+      "f64 columns.")
     w("")
     by = {(r["spec"], r["dir"], r["dtype"], r["n"]): r["mpts"] for r in d["rust"]}
     block = min((r["n"] for r in d["rust"]), default=0)
-    w("| mapping | dir | Rust 1T f64 | Rust 1T f32 | PROJ (pyproj) | Rust / PROJ |")
-    w("|---|---|---|---|---|---|")
+    fmt = lambda v: f"{v:.3g}" if v else "—"  # noqa: E731
+    w("| mapping | dir | Rust 1T f64 (lon, lat) | Rust 1T f64 unit vectors | Rust 1T f32 (lon, lat) | PROJ (pyproj) "
+      "| Rust (lon, lat) / PROJ | floor |")
+    w("|---|---|---|---|---|---|---|---|")
     for r in sds.catalogue().cube_methods:
         spec = f"cube/{r.name}"
         for dr in ("forward", "inverse"):
-            a64, a32 = by.get((spec, dr, "f64", block)), by.get((spec, dr, "f32", block))
+            a64, v64, a32 = (by.get((spec, dr, t, block)) for t in ("f64", "xyz", "f32"))
             p = d["proj"].get((r.name, dr))
             pname = f"{p:.3g} (`{PROJ[r.name]}`)" if p else "—"
             ratio = f"{a64 / p:.1f}x" if p and a64 else "—"
-            w(f"| {spec} | {dr[:3]} | {a64:.3g} | {a32:.3g} | {pname} | {ratio} |" if a64 and a32 else
-              f"| {spec} | {dr[:3]} | — | — | {pname} | — |")
+            fl = FLOORS.get((r.name, dr))
+            if fl is None:
+                floor = "—"
+            else:
+                met = [name for name, v in (("(lon, lat)", a64), ("vectors", v64)) if v and v >= fl]
+                floor = f"{fl}: " + (f"met ({' and '.join(met)})" if met else "not met")
+            w(f"| {spec} | {dr[:3]} | {fmt(a64)} | {fmt(v64)} | {fmt(a32)} | {pname} | {ratio} | {floor} |")
     w("")
     return L
 

@@ -574,7 +574,7 @@ fn odd_direction(x: f64, y: f64, z: f64) -> bool {
 /// The range of the largest component that [`odd_direction`] leaves to the fast pass.
 const HUGE_RANGE: (f64, f64) = (3.054936363499605e-151, 3.273390607896142e150); // 2^-500, 2^500
 
-/// The passes of the forward of directions over one chunk: `fast` for every point (with
+/// The passes of the forward of directions over one chunk, block by block: `fast` for every point (with
 /// [`odd_direction`]'s flag), `then` on its result (in place), then `exact` for the flagged ones.
 #[inline(always)]
 fn forward_xyz_chunk<F, G, E>(x: &[f64], y: &[f64], z: &[f64], face: &mut [u8], a: &mut [f64], b: &mut [f64], fast: &F, then: &G, exact: &E)
@@ -586,12 +586,17 @@ where
     let n = x.len().min(y.len()).min(z.len()).min(face.len()).min(a.len()).min(b.len());
     let mut flags = [false; CHUNK];
     let flags = &mut flags[..n];
-    for i in 0..n {
-        (face[i], a[i], b[i]) = fast(x[i], y[i], z[i]);
-        flags[i] = odd_direction(x[i], y[i], z[i]);
-    }
-    for i in 0..n {
-        (a[i], b[i]) = then(a[i], b[i]);
+    for start in (0..n).step_by(BLOCK) {
+        let k = BLOCK.min(n - start);
+        let (x, y, z, flags) = (&x[start..start + k], &y[start..start + k], &z[start..start + k], &mut flags[start..start + k]);
+        let (face, a, b) = (&mut face[start..start + k], &mut a[start..start + k], &mut b[start..start + k]);
+        for i in 0..k {
+            (face[i], a[i], b[i]) = fast(x[i], y[i], z[i]);
+            flags[i] = odd_direction(x[i], y[i], z[i]);
+        }
+        for i in 0..k {
+            (a[i], b[i]) = then(a[i], b[i]);
+        }
     }
     for i in 0..n {
         if flags[i] {
@@ -600,8 +605,8 @@ where
     }
 }
 
-/// The inverse to unit vectors over one chunk: `fast` for every point, `unit` on its result,
-/// then `exact` for the flagged points.
+/// The inverse to unit vectors over one chunk, block by block: `fast` for every point, `unit`
+/// on its result, then `exact` for the flagged points.
 #[inline(always)]
 fn inverse_xyz_chunk<F, U, E>(face: &[u8], a: &[f64], b: &[f64], ox: &mut [f64], oy: &mut [f64], oz: &mut [f64], fast: &F, unit: &U, exact: &E)
 where
@@ -612,11 +617,16 @@ where
     let n = face.len().min(a.len()).min(b.len()).min(ox.len()).min(oy.len()).min(oz.len());
     let mut flags = [false; CHUNK];
     let flags = &mut flags[..n];
-    for i in 0..n {
-        (ox[i], oy[i], flags[i]) = fast(face[i], a[i], b[i]);
-    }
-    for i in 0..n {
-        (ox[i], oy[i], oz[i]) = unit(face[i], ox[i], oy[i]);
+    for start in (0..n).step_by(BLOCK) {
+        let k = BLOCK.min(n - start);
+        let (face, a, b, flags) = (&face[start..start + k], &a[start..start + k], &b[start..start + k], &mut flags[start..start + k]);
+        let (ox, oy, oz) = (&mut ox[start..start + k], &mut oy[start..start + k], &mut oz[start..start + k]);
+        for i in 0..k {
+            (ox[i], oy[i], flags[i]) = fast(face[i], a[i], b[i]);
+        }
+        for i in 0..k {
+            (ox[i], oy[i], oz[i]) = unit(face[i], ox[i], oy[i]);
+        }
     }
     for i in 0..n {
         if flags[i] {
@@ -714,6 +724,15 @@ fn inverse_xyz_kernel<const I: usize>(c: f64, face: &[u8], a: &[f64], b: &[f64],
     })
 }
 
+/// Four f64 arrays of `n` points for `body` (the f32 slices' inputs and outputs in f64).
+fn with_f64_buffers(n: usize, body: impl FnOnce(&mut [f64], &mut [f64], &mut [f64], &mut [f64])) {
+    let mut buf = vec![0.0; 4 * n];
+    let (a, rest) = buf.split_at_mut(n);
+    let (b, rest) = rest.split_at_mut(n);
+    let (c, d) = rest.split_at_mut(n);
+    body(a, b, c, d)
+}
+
 /// One catalogue row's slice kernels.
 struct Kernels {
     forward: fn(&Mapping, f64, &[f64], &[f64], &mut [u8], &mut [f64], &mut [f64], bool) -> Result<(), LengthMismatch>,
@@ -787,17 +806,15 @@ impl Mapping {
             // the f64 kernel on the chunk's points as the loop below takes them (the same bits)
             return run23(lon, lat, face, x, y, |lon, lat, face, x, y| {
                 let n = lon.len().min(lat.len()).min(face.len()).min(x.len()).min(y.len());
-                let mut buf = vec![0.0; 4 * n];
-                let (p, rest) = buf.split_at_mut(n);
-                let (q, rest) = rest.split_at_mut(n);
-                let (a, b) = rest.split_at_mut(n);
-                for i in 0..n {
-                    (p[i], q[i]) = sphere_in_f32(lon[i], lat[i], degrees);
-                }
-                let _ = (k.forward)(self, c, p, q, &mut face[..n], a, b, false);
-                for i in 0..n {
-                    (x[i], y[i]) = (a[i] as f32, b[i] as f32);
-                }
+                with_f64_buffers(n, |p, q, a, b| {
+                    for i in 0..n {
+                        (p[i], q[i]) = sphere_in_f32(lon[i], lat[i], degrees);
+                    }
+                    let _ = (k.forward)(self, c, p, q, &mut face[..n], a, b, false);
+                    for i in 0..n {
+                        (x[i], y[i]) = (a[i] as f32, b[i] as f32);
+                    }
+                })
             });
         }
         let cube = self.is_cube();
@@ -825,17 +842,15 @@ impl Mapping {
             // the f64 kernel on the chunk's points as the loop below takes them (the same bits)
             return run32(face, x, y, lon, lat, |face, x, y, lon, lat| {
                 let n = face.len().min(x.len()).min(y.len()).min(lon.len()).min(lat.len());
-                let mut buf = vec![0.0; 4 * n];
-                let (a, rest) = buf.split_at_mut(n);
-                let (b, rest) = rest.split_at_mut(n);
-                let (p, q) = rest.split_at_mut(n);
-                for i in 0..n {
-                    (a[i], b[i]) = snap(x[i], y[i]);
-                }
-                let _ = (k.inverse)(self, c, &face[..n], a, b, p, q, degrees);
-                for i in 0..n {
-                    (lon[i], lat[i]) = (lon_f32(p[i], degrees), q[i] as f32);
-                }
+                with_f64_buffers(n, |a, b, p, q| {
+                    for i in 0..n {
+                        (a[i], b[i]) = snap(x[i], y[i]);
+                    }
+                    let _ = (k.inverse)(self, c, &face[..n], a, b, p, q, degrees);
+                    for i in 0..n {
+                        (lon[i], lat[i]) = (lon_f32(p[i], degrees), q[i] as f32);
+                    }
+                })
             });
         }
         run32(face, x, y, lon, lat, |face, x, y, lon, lat| {
