@@ -201,6 +201,25 @@ where
     })
 }
 
+/// [`run2_two_pass`] with the fast pass in two steps ([`two_step`]).
+pub(super) fn run2_two_step<I, O, F1, F2, E>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], first: F1, second: F2, exact: E) -> Result<(), LengthMismatch>
+where
+    I: Copy + Sync,
+    O: Send,
+    F1: Fn(I, I) -> (f64, f64, f64) + Sync,
+    F2: Fn(I, I, f64, f64, f64) -> (O, O, bool) + Sync,
+    E: Fn(I, I) -> (O, O) + Sync,
+{
+    run2_chunks(a, b, oa, ob, |a, b, oa, ob| {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
+            return unsafe { simd::two_step_avx2(a, b, oa, ob, &first, &second, &exact) };
+        }
+        two_step(a, b, oa, ob, &first, &second, &exact)
+    })
+}
+
 /// Run a branch-free kernel that needs no second pass over paired inputs into paired outputs,
 /// on the AVX2 + FMA copy of its loop where the CPU has it ([`simd`]).
 pub(super) fn run2_simd<I, O, F>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], f: F) -> Result<(), LengthMismatch>
@@ -265,6 +284,49 @@ where
         let (px, py, flag) = fast(p, q);
         (*x, *y, *f) = (px, py, flag as u8);
     }
+    redo_flagged(flags, a, b, oa, ob, exact);
+}
+
+/// The points of one block of [`two_step`]: its intermediate arrays stay in the first-level cache.
+const STEP_BLOCK: usize = 256;
+
+/// [`two_pass`] with the fast pass in two steps, each its own loop over blocks of
+/// [`STEP_BLOCK`] points: `first` for every point of the block (three values), then `second` on
+/// the point and those. One loop of both can hold more operations than the CPU's reorder window,
+/// so its long dependency chains (divisions, square roots, polynomials) run one point after
+/// another; two shorter loops overlap several points' chains. The same operations, so the same
+/// bits as one loop of `second(p, q, first(p, q))`.
+#[inline(always)]
+fn two_step<I, O, F1, F2, E>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], first: &F1, second: &F2, exact: &E)
+where
+    I: Copy,
+    F1: Fn(I, I) -> (f64, f64, f64),
+    F2: Fn(I, I, f64, f64, f64) -> (O, O, bool),
+    E: Fn(I, I) -> (O, O),
+{
+    let n = a.len().min(b.len()).min(oa.len()).min(ob.len());
+    let mut flags = [0u8; CHUNK];
+    let flags = &mut flags[..n];
+    let (mut m0, mut m1, mut m2) = ([0.0; STEP_BLOCK], [0.0; STEP_BLOCK], [0.0; STEP_BLOCK]);
+    for start in (0..n).step_by(STEP_BLOCK) {
+        let k = STEP_BLOCK.min(n - start);
+        let (a, b) = (&a[start..start + k], &b[start..start + k]);
+        let (m0, m1, m2) = (&mut m0[..k], &mut m1[..k], &mut m2[..k]);
+        for i in 0..k {
+            (m0[i], m1[i], m2[i]) = first(a[i], b[i]);
+        }
+        let (oa, ob, flags) = (&mut oa[start..start + k], &mut ob[start..start + k], &mut flags[start..start + k]);
+        for i in 0..k {
+            let (x, y, f) = second(a[i], b[i], m0[i], m1[i], m2[i]);
+            (oa[i], ob[i], flags[i]) = (x, y, f as u8);
+        }
+    }
+    redo_flagged(flags, a, b, oa, ob, exact);
+}
+
+/// The second pass of [`two_pass`] and [`two_step`]: `exact` for the flagged points.
+#[inline(always)]
+fn redo_flagged<I: Copy, O, E: Fn(I, I) -> (O, O)>(flags: &[u8], a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], exact: &E) {
     // Eight flags at a time: a whole word of zeros is the common case.
     for (k, w) in flags.chunks(8).enumerate() {
         let any = match <[u8; 8]>::try_from(w) {
@@ -390,6 +452,22 @@ pub mod simd {
         E: Fn(I, I) -> (O, O),
     {
         super::two_pass(a, b, oa, ob, fast, exact)
+    }
+
+    /// [`super::two_step`] compiled for AVX2 + FMA.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA ([`avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn two_step_avx2<I, O, F1, F2, E>(a: &[I], b: &[I], oa: &mut [O], ob: &mut [O], first: &F1, second: &F2, exact: &E)
+    where
+        I: Copy,
+        F1: Fn(I, I) -> (f64, f64, f64),
+        F2: Fn(I, I, f64, f64, f64) -> (O, O, bool),
+        E: Fn(I, I) -> (O, O),
+    {
+        super::two_step(a, b, oa, ob, first, second, exact)
     }
 }
 

@@ -81,16 +81,27 @@ pub(crate) const ATAN: [f64; 12] = [
     0.01627902648057774,
 ];
 
-/// The polynomial with coefficients `c` (lowest first) at z, by Horner's rule.
+/// The polynomial with coefficients `c` (lowest first) at z, by Estrin's scheme: pairs
+/// c[2i] + c[2i+1] z, then pairs of those with z^2, with z^4, ... (the same operation count as
+/// Horner's rule, but a dependency chain of about 2 log2 N operations instead of 2 N, so a loop
+/// over many points overlaps them; D. Knuth, TAOCP vol. 2, 4.6.4). The polynomials here enter
+/// as s + s z p(z) with |z p(z)| < 0.2, so p's rounding moves the result by well under an ulp
+/// either way.
 #[inline(always)]
-pub(crate) fn horner<const N: usize>(c: &[f64; N], z: f64) -> f64 {
-    let mut acc = c[N - 1];
-    let mut i = N - 1;
-    while i > 0 {
-        i -= 1;
-        acc = acc * z + c[i];
+pub(crate) fn polynomial<const N: usize>(c: &[f64; N], z: f64) -> f64 {
+    let mut buf = *c;
+    let (mut m, mut x) = (N, z);
+    while m > 1 {
+        let half = m.div_ceil(2);
+        let mut i = 0;
+        while i < half {
+            buf[i] = if 2 * i + 1 < m { buf[2 * i] + buf[2 * i + 1] * x } else { buf[2 * i] };
+            i += 1;
+        }
+        m = half;
+        x = x * x;
     }
-    acc
+    buf[0]
 }
 
 // --- hypot ------------------------------------------------------------------------------------
@@ -144,7 +155,7 @@ pub(crate) fn reduce_pio2(x: f64) -> (u64, f64, f64) {
 pub(crate) fn sin_kernel(y0: f64, y1: f64) -> f64 {
     let z = y0 * y0;
     // sin(y0 + y1) = sin y0 + y1 cos y0 + O(y1^2), cos y0 = 1 - z/2 + ...
-    y0 + (y0 * z * horner(&SIN, z) + y1 * (1.0 - 0.5 * z))
+    y0 + (y0 * z * polynomial(&SIN, z) + y1 * (1.0 - 0.5 * z))
 }
 
 /// cos(y0 + y1) for |y0| <= pi/4, y1 tiny.
@@ -154,7 +165,7 @@ pub(crate) fn cos_kernel(y0: f64, y1: f64) -> f64 {
     let half = 0.5 * z;
     let w = 1.0 - half;
     // (1 - w) - half is the rounding error of w, exact since half <= 0.31.
-    w + (((1.0 - w) - half) + (z * z * horner(&COS, z) - y0 * y1))
+    w + (((1.0 - w) - half) + (z * z * polynomial(&COS, z) - y0 * y1))
 }
 
 /// (sin x, cos x).
@@ -184,9 +195,9 @@ pub fn sin_cos_pio4(y: f64) -> (f64, f64) {
     let z = y * y;
     let half = 0.5 * z;
     let w = 1.0 - half;
-    let s = y + y * z * horner(&SIN, z);
+    let s = y + y * z * polynomial(&SIN, z);
     let s = if y == 0.0 { y } else { s }; // sin(-0) = -0 (y z SIN(z) is +0 there)
-    (s, w + (((1.0 - w) - half) + z * z * horner(&COS, z)))
+    (s, w + (((1.0 - w) - half) + z * z * polynomial(&COS, z)))
 }
 
 #[cold]
@@ -205,7 +216,7 @@ fn atan_unit(t: f64) -> f64 {
     let folded = (t - 1.0) / (t + 1.0); // computed either way: a select, not a mispredicted branch
     let s = if upper { folded } else { t };
     let z = s * s;
-    let a = s + s * z * horner(&ATAN, z);
+    let a = s + s * z * polynomial(&ATAN, z);
     if upper {
         PIO4_HI + (a + PIO4_LO)
     } else {

@@ -9,7 +9,7 @@
 //! `pick` are the select itself; [`atan_ratio`] is atan of a quotient with the quotient folded
 //! into the reduction (one division instead of two).
 
-use crate::fastmath::{cos_kernel, horner, BIG, DOWN, SMALL, UP, reduce_pio2, sin_kernel, ATAN, PI_HI, PI_LO, PIO2_HI, PIO2_LO, PIO4_HI, PIO4_LO, TAN_PI_8};
+use crate::fastmath::{cos_kernel, polynomial, BIG, DOWN, SMALL, UP, reduce_pio2, sin_kernel, ATAN, PI_HI, PI_LO, PIO2_HI, PIO2_LO, PIO4_HI, PIO4_LO, TAN_PI_8};
 
 /// atan(num / den) for |num| <= den, den > 0 (finite): the reduction of the ground floor's atan with the
 /// quotient folded in, one division instead of two. For a = |num| > tan(pi/8) den,
@@ -22,7 +22,7 @@ pub fn atan_ratio(num: f64, den: f64) -> f64 {
     let upper = mask(a > TAN_PI_8 * den);
     let s = pick(upper, a - den, a) / pick(upper, a + den, den);
     let z = s * s;
-    let r = s + s * z * horner(&ATAN, z);
+    let r = s + s * z * polynomial(&ATAN, z);
     pick(upper, PIO4_HI + (r + PIO4_LO), r).copysign(num)
 }
 
@@ -77,7 +77,7 @@ fn atan_unit_select(t: f64) -> f64 {
     let folded = (t - 1.0) / (t + 1.0);
     let s = pick(upper, folded, t);
     let z = s * s;
-    let a = s + s * z * horner(&ATAN, z);
+    let a = s + s * z * polynomial(&ATAN, z);
     pick(upper, PIO4_HI + (a + PIO4_LO), a)
 }
 

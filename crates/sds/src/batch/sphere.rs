@@ -163,10 +163,11 @@ fn inverse_with(
         let (lon, lat) = fast_inverse(m, x, y);
         sphere_out(lon, lat, degrees)
     };
+    // two steps: the polar coordinates, then the colatitude and the rest
     if degrees {
-        run(a, b, oa, ob, #[inline(always)] |u, v| inverse_point::<true>(u, v, &colat), slow)
+        super::run2_two_step(a, b, oa, ob, #[inline(always)] |u, v| polar3(u, v), #[inline(always)] |u, v, n2, r, lon| inverse_rest::<true>(u, v, n2, r, lon, &colat), slow)
     } else {
-        run(a, b, oa, ob, #[inline(always)] |u, v| inverse_point::<false>(u, v, &colat), slow)
+        super::run2_two_step(a, b, oa, ob, #[inline(always)] |u, v| polar3(u, v), #[inline(always)] |u, v, n2, r, lon| inverse_rest::<false>(u, v, n2, r, lon, &colat), slow)
     }
 }
 
@@ -222,6 +223,13 @@ pub(super) fn polar(u: f64, v: f64) -> (f64, f64, f64, bool) {
     (n2, n2.sqrt(), pick(mask(lon <= -PI), lon + 2.0 * PI, lon), tiny)
 }
 
+/// [`polar`] without its flag (the second step recomputes it): (u^2 + v^2, r, lon).
+#[inline(always)]
+fn polar3(u: f64, v: f64) -> (f64, f64, f64) {
+    let (n2, r, lon, _) = polar(u, v);
+    (n2, r, lon)
+}
+
 /// `latitude_of` a colatitude in [0, pi], then `clamp_lat`.
 #[inline(always)]
 pub(super) fn latitude(theta: f64) -> f64 {
@@ -230,12 +238,12 @@ pub(super) fn latitude(theta: f64) -> f64 {
     pick(mask(lat > FRAC_PI_2), FRAC_PI_2, pick(mask(lat < -FRAC_PI_2), -FRAC_PI_2, lat))
 }
 
-/// One disc point (u, v) -> (lon, lat) and whether to redo it (see the module comment): the
-/// generic inverse's steps with selects for its tests.
+/// One disc point (u, v) -> (lon, lat) and whether to redo it (see the module comment), after
+/// [`polar`] (the first step, in a loop of its own): the generic inverse's steps with selects for
+/// its tests.
 #[inline(always)]
-fn inverse_point<const DEG: bool>(u: f64, v: f64, colat: &impl Fn(f64, f64, f64, f64) -> f64) -> (f64, f64, bool) {
-    // from_map, then disc_to_polar and latitude_of
-    let (n2, r, lon, tiny) = polar(u, v);
+fn inverse_rest<const DEG: bool>(u: f64, v: f64, n2: f64, r: f64, lon: f64, colat: &impl Fn(f64, f64, f64, f64) -> f64) -> (f64, f64, bool) {
+    let tiny = u.abs().max(v.abs()) < HYPOT_SMALL;
     // within the 4-ulp slack outside the disc (crate::domain): the generic code's rim point
     let ok = n2 <= crate::domain::DISC_SLACK;
     let lat = latitude(colat(u, v, n2, r));
