@@ -333,8 +333,13 @@ pub extern "C" fn sds_mapping_name(i: usize) -> *const c_char {
 // Arrays
 // ---------------------------------------------------------------------------------------------
 
-/// Points per gathered block: the scratch of a block stays in L2.
+/// Points per gathered block: a multiple of every kernel's lane count, so that each point takes
+/// the path (SIMD lanes or the scalar tail) it takes in one plain call; a block's scratch stays
+/// in L2.
 const BLOCK: usize = 4096;
+/// Values between two arrays of the scratch (so that they do not all start at one offset of a
+/// 4 KiB page, where loads wait on stores to other arrays: 4 KiB aliasing).
+const PAD: usize = 24;
 /// The largest call the core runs on the calling thread: its slice kernels below
 /// PARALLEL_THRESHOLD points, its Tissot below an eighth of that.
 const KERNEL_SERIAL: usize = sds::batch::PARALLEL_THRESHOLD - 1;
@@ -478,46 +483,63 @@ unsafe fn run<T: Scratch, const NI: usize, const NO: usize>(
         let block = BLOCK.min(serial_max);
         // interleaved (x, y) buffers: one pass that splits (joins) the pairs, which vectorises
         let (in_pair, out_pair) = (NI == 2 && Arr::interleaved(&ins), NO == 2 && Arr::interleaved(&outs));
-        let width_in: usize = ins.iter().map(|a| a.width).sum();
-        let width_all: usize = width_in + outs.iter().map(|a| a.width).sum::<usize>();
-        let one_block = |start: usize| {
-            let k = block.min(n - start);
-            T::with_scratch(width_all * k, |buf| {
-                let (mut ibuf, mut obuf) = buf.split_at_mut(width_in * k);
-                let mut i: [&mut [T]; NI] = core::array::from_fn(|j| {
-                    let (s, rest) = std::mem::take(&mut ibuf).split_at_mut(k * ins[j].width);
-                    ibuf = rest;
-                    s
-                });
-                if in_pair {
-                    let [p, q] = &mut i[..] else { unreachable!() };
-                    deinterleave(ins[0].at(start), p, q);
-                } else {
-                    for (a, s) in ins.iter().zip(i.iter_mut()) {
-                        gather(a, start, s);
+        // pairs in and out, no overlap: one pass writes a block's pairs out and reads the next's in
+        let fuse = in_pair && out_pair && !overlap;
+        // each array's place in the scratch: `block * width` values and a pad
+        let room = |w: usize| block * w + PAD;
+        let total = ins.iter().chain(outs.iter()).map(|a| room(a.width)).sum();
+        let off_in: [usize; NI] = core::array::from_fn(|j| ins[..j].iter().map(|a| room(a.width)).sum());
+        let in_room: usize = ins.iter().map(|a| room(a.width)).sum();
+        let off_out: [usize; NO] = core::array::from_fn(|j| in_room + outs[..j].iter().map(|a| room(a.width)).sum::<usize>());
+        // points `range` (whole blocks but the last), in order, with one borrow of the scratch
+        let task = |range: std::ops::Range<usize>| {
+            T::with_scratch(total, |buf| {
+                let base = buf.as_mut_ptr();
+                let (mut start, mut loaded) = (range.start, false);
+                while start < range.end {
+                    let k = block.min(range.end - start);
+                    let mut i: [&mut [T]; NI] = core::array::from_fn(|j| std::slice::from_raw_parts_mut(base.add(off_in[j]), k * ins[j].width));
+                    let mut o: [&mut [T]; NO] = core::array::from_fn(|j| std::slice::from_raw_parts_mut(base.add(off_out[j]), k * outs[j].width));
+                    if in_pair {
+                        if !loaded {
+                            let [p, q] = &mut i[..] else { unreachable!() };
+                            deinterleave(ins[0].at(start), p, q);
+                        }
+                    } else {
+                        for (a, s) in ins.iter().zip(i.iter_mut()) {
+                            gather(a, start, s);
+                        }
                     }
-                }
-                let i: [&[T]; NI] = i.map(|s| &*s);
-                let mut o: [&mut [T]; NO] = core::array::from_fn(|j| {
-                    let (s, rest) = std::mem::take(&mut obuf).split_at_mut(k * outs[j].width);
-                    obuf = rest;
-                    s
-                });
-                kernel(&i, &mut o);
-                if out_pair {
-                    let [p, q] = &o[..] else { unreachable!() };
-                    interleave(p, q, outs[0].at(start));
-                } else {
-                    for (a, s) in outs.iter().zip(o.iter()) {
-                        scatter(a, start, s);
+                    let i: [&[T]; NI] = i.map(|s| &*s);
+                    kernel(&i, &mut o);
+                    let next = start + k;
+                    if out_pair {
+                        let [p, q] = &o[..] else { unreachable!() };
+                        if fuse && next < range.end {
+                            // the kernel is done with the input scratch: the next block's pairs go there
+                            let k2 = block.min(range.end - next);
+                            let (p2, q2) = (std::slice::from_raw_parts_mut(base.add(off_in[0]), k2), std::slice::from_raw_parts_mut(base.add(off_in[1]), k2));
+                            swap_pairs(p, q, outs[0].at(start), ins[0].at(next), p2, q2);
+                            loaded = true;
+                        } else {
+                            interleave(p, q, outs[0].at(start));
+                        }
+                    } else {
+                        for (a, s) in outs.iter().zip(o.iter()) {
+                            scatter(a, start, s);
+                        }
                     }
+                    start = next;
                 }
             })
         };
         if serial || overlap || n <= KERNEL_SERIAL.min(serial_max) {
-            (0..n).step_by(block).for_each(one_block);
+            task(0..n);
         } else {
-            (0..n).into_par_iter().step_by(block).for_each(one_block);
+            // a few runs of whole blocks per thread of the pool (each run fuses its blocks' passes)
+            let blocks = n.div_ceil(block);
+            let per = blocks.div_ceil(blocks.min(4 * rayon::current_num_threads())) * block;
+            (0..n.div_ceil(per)).into_par_iter().for_each(|t| task(t * per..n.min((t + 1) * per)));
         }
         SDS_OK
     })
@@ -540,6 +562,20 @@ unsafe fn interleave<T: Copy>(p: &[T], q: &[T], dst: *mut T) {
     for ((pair, p), q) in dst.iter_mut().zip(p.iter()).zip(q.iter()) {
         *pair = [*p, *q];
     }
+}
+
+/// [`interleave`] of `p`, `q` into `dst` and [`deinterleave`] of the pairs from `src` into `p2`,
+/// `q2` (no longer than `p`) in one pass: the reads of one buffer and the writes of the other
+/// go to memory together, not one after the other.
+#[inline]
+unsafe fn swap_pairs<T: Copy>(p: &[T], q: &[T], dst: *mut T, src: *const T, p2: &mut [T], q2: &mut [T]) {
+    let k2 = p2.len();
+    let (d, s) = (std::slice::from_raw_parts_mut(dst as *mut [T; 2], k2), std::slice::from_raw_parts(src as *const [T; 2], k2));
+    for (((d, s), (p, q)), (p2, q2)) in d.iter_mut().zip(s).zip(p.iter().zip(q)).zip(p2.iter_mut().zip(q2.iter_mut())) {
+        *d = [*p, *q];
+        (*p2, *q2) = (s[0], s[1]);
+    }
+    interleave(&p[k2..], &q[k2..], dst.add(2 * k2));
 }
 
 /// Points `start ..` of `a` into the plain `out` (its length decides how many).

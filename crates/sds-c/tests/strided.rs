@@ -31,7 +31,7 @@ fn handle(spec: &str) -> *mut sds_mapping {
 
 #[test]
 fn strided_f64_layouts_give_the_kernels_bits() {
-    for spec in ["quincuncial/lambert/shirley", "disc/elliptical", "hemisphere/lambert", "sphere/lambert/conformal"] {
+    for spec in ["quincuncial/lambert/shirley", "disc/elliptical", "disc/shirley", "hemisphere/lambert", "sphere/lambert/conformal"] {
         let core = sds::parse(spec).unwrap();
         let m = handle(spec);
         for forward in [true, false] {
