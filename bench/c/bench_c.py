@@ -32,15 +32,23 @@ WHAT = {
 }
 
 NOTE = ("Strided rows go through per-thread blocks of 4096 points (crates/sds-c/src/lib.rs, `run`): an "
-        "interleaved (x, y) buffer is split into the block's two plain arrays in one pass over its pairs and "
-        "joined back the same way (loops that vectorise), other strides are gathered and scattered element by "
-        "element. The coordinates of one interleaved output buffer do not overlap each other, so such calls "
-        "use the thread pool as plain ones do. What is left of the difference on large arrays is memory "
-        "traffic that does not overlap the computation: a plain kernel's loads and stores stream from memory "
-        "while it computes (its 2^20-point time is its cache-resident time), while a block's copies in and out "
-        "run before and after its kernel, at the memory's speed. Streaming (non-temporal) stores for the "
-        "output and software prefetch of the next block during the kernel were tried and gained nothing "
-        "measurable; kernels that read and write interleaved pairs themselves would close it.")
+        "interleaved (x, y) buffer is split into the block's two plain arrays, the kernel runs on them, and its "
+        "two plain outputs are joined into pairs again; with pairs in and out (and no overlap), the join of one "
+        "block and the split of the next are one pass over both buffers, so that the reads of one and the writes "
+        "of the other go to memory together (2-6 % faster than two passes). Other strides are gathered and "
+        "scattered element by element. The coordinates of one interleaved output buffer do not overlap each "
+        "other, so such calls use the thread pool as plain ones do. The f64 strided rows miss the 5 % because of "
+        "those passes: per point they store 48 bytes (the split, the kernel's output, the join) where the plain "
+        "kernel stores 16, and they run between kernel calls, not under the kernel's arithmetic. With every "
+        "array in L2 (the N = 8192 rows) that is about 0.5-1.1 ns per point, 6-11 % of these kernels' time; on "
+        "2^20 points the passes also wait for "
+        "memory, which the plain kernel's loads and stores stream under its arithmetic. Measured and not kept "
+        "(December 2026, alternating with the kernel, CPU time, one thread, this Zen 3 at load 2-2.6): blocks of "
+        "64-1024 points, whose scratch stays in L1 (disc/shirley gains, 1.33x to 1.20x the kernel at 128 points, "
+        "but the hemisphere and quincuncial kernels cost about 300 cycles per call, and lose more), software "
+        "prefetch of the next block before the kernel, streaming (non-temporal) stores for the output, and an "
+        "AVX2 build of the passes: none gained on every row. Kernels in the core that read and write "
+        "interleaved pairs themselves would close the gap.")
 
 
 def sh(cmd, env=None, **kw):
