@@ -35,7 +35,8 @@ NOTE = ("Strided rows go through per-thread blocks of 4096 points (crates/sds-c/
         "interleaved (x, y) buffer is split into the block's two plain arrays, the kernel runs on them, and its "
         "two plain outputs are joined into pairs again; with pairs in and out (and no overlap), the join of one "
         "block and the split of the next are one pass over both buffers, so that the reads of one and the writes "
-        "of the other go to memory together (2-6 % faster than two passes). Other strides are gathered and "
+        "of the other go to memory together (against the library with two passes, alternating: 4-9 % less "
+        "time on 2^20 points, the same on 8192). Other strides are gathered and "
         "scattered element by element. The coordinates of one interleaved output buffer do not overlap each "
         "other, so such calls use the thread pool as plain ones do. The f64 strided rows miss the 5 % because of "
         "those passes: per point they store 48 bytes (the split, the kernel's output, the join) where the plain "
@@ -46,7 +47,8 @@ NOTE = ("Strided rows go through per-thread blocks of 4096 points (crates/sds-c/
         "(December 2026, alternating with the kernel, CPU time, one thread, this Zen 3 at load 2-2.6): blocks of "
         "64-1024 points, whose scratch stays in L1 (disc/shirley gains, 1.33x to 1.20x the kernel at 128 points, "
         "but the hemisphere and quincuncial kernels cost about 300 cycles per call, and lose more), software "
-        "prefetch of the next block before the kernel, streaming (non-temporal) stores for the output, and an "
+        "prefetch of the next block before the kernel, streaming (non-temporal) stores for the output, the "
+        "kernel writing straight into the block's stretch of the output buffer (then paired in place), and an "
         "AVX2 build of the passes: none gained on every row. Kernels in the core that read and write "
         "interleaved pairs themselves would close the gap.")
 
