@@ -461,7 +461,7 @@ def write_report(path: Path, data: dict):
     mc = data["machine"]
     w(f"Written by `make bench` (bench/bench.py) on {data['date']}{' (`--quick`: fewer repeats)' if data.get('quick') else ''}. "
       "Millions of points per second (Mpts/s), medians of")
-    w("several repeats of one run; ratios compare figures of this same run, **all measured on this one CPU**. Regenerate with `make bench`.")
+    w("several repeats of one run; ratios compare figures of this same run, **all measured on this one CPU**, except the *paper (quoted)* column and the ratios to it (issue 5's figures, from the issue's machine). Regenerate with `make bench`.")
     w("")
     w(f"Machine: {mc.get('Model name', '?')} ({mc.get('Vendor ID', '?')}, family {mc.get('CPU family', '?')}, model "
       f"{mc.get('Model', '?')}, stepping {mc.get('Stepping', '?')}), {mc.get('CPU(s)', '?')} CPUs ({mc.get('Core(s) per socket', '?')} cores/socket, "
@@ -534,8 +534,13 @@ def write_report(path: Path, data: dict):
                 continue  # a --specs run without this row
             need = PAPER_FLOOR[spec]
             r = ratio(r1, PAPER[spec][di])
-            w(f"| Rust 1T {spec} {d} >= {need}x paper ({need * PAPER[spec][di]:.1f} Mpts/s) | {fmt(r1)} Mpts/s = {rx(r)} | {'yes' if r and r >= need else '**no**'} |")
+            # the quote was measured on the issue's machine: a floor is judged on it only where
+            # no measurement of the paper's code on this CPU is in the run, and then said so
             here = pm.get((spec, d))
+            quoted = "yes" if r and r >= need else "**no**"
+            if not here:
+                quoted += " (against the quote, measured on another machine; `PAPER_BIN` measures it here)"
+            w(f"| Rust 1T {spec} {d} >= {need}x paper, quoted ({need * PAPER[spec][di]:.1f} Mpts/s) | {fmt(r1)} Mpts/s = {rx(r)} | {quoted} |")
             if here:
                 rh = ratio(r1, here)
                 w(f"| ... the same against the paper's code measured here ({fmt(here)} Mpts/s) | {rx(rh)} | {'yes' if rh and rh >= need else '**no**'} |")
