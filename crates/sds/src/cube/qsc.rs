@@ -23,7 +23,7 @@
 //! ```text
 //! b = (pi/12) y / x,   omega = sin b / (cos b - 1/sqrt 2)          (t / s)
 //!   (the difference as 2 sin(pi/8 + b/2) sin(pi/8 - b/2))
-//! d = x^2 (1 - 1/q)                                                (1 - zeta)
+//! d = x^2 (1 - 1/q) = x^2 (1 + omega^2) / (q (q + 1))              (1 - zeta)
 //! s = x sqrt((2 - d) / (q (q + 1))) / (1 - d),   t = omega s
 //! ```
 //!
@@ -87,9 +87,13 @@ fn inverse_quarter<T: Real>(x: T, y: T) -> (T, T) {
     let (s8, c8) = (ch.scale(SIN_PI_8), sh.scale(COS_PI_8));
     let omega = sh * ch / ((s8 + c8) * (s8 - c8));
     let omega = if xa == ya { snapped(omega, (y.value() / x.value()).signum()) } else { omega };
-    let q = (T::cst(2.0) + omega.sq()).sqrt();
-    let d = x.sq() * (one - one / q);
-    let s = x * ((T::cst(2.0) - d) / (q * (q + one))).sqrt() / (one - d);
+    // d = x^2 (1 - 1/q) = x^2 (1 + omega^2) / (q (q + 1)) (q^2 - 1 = 1 + omega^2): one
+    // reciprocal of q (q + 1) for both quotients
+    let w2 = omega.sq();
+    let q = (T::cst(2.0) + w2).sqrt();
+    let inv = one / (q * (q + one));
+    let d = x.sq() * (one + w2) * inv;
+    let s = x * ((T::cst(2.0) - d) * inv).sqrt() / (one - d);
     let s = if xa == 1.0 { snapped(s, x.value()) } else { s };
     let t = omega * s;
     if xa == 0.0 {
