@@ -462,6 +462,20 @@ where
     inverse_chunk(face, x, y, lon, lat, fast, direction, out, exact)
 }
 
+/// `$base(args)` from its AVX2 + FMA copy `$avx2` where the CPU has it ([`simd::avx2`]), else the
+/// baseline copy (in a chunk's closure: the AVX2 call returns from it).
+macro_rules! avx2_or_baseline {
+    ($base:ident, $avx2:ident, ($($arg:expr),*)) => {{
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2() {
+            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
+            unsafe { $avx2($($arg),*) };
+            return;
+        }
+        $base($($arg),*)
+    }};
+}
+
 /// The closure itself, in an argument position where it can carry `#[inline(always)]` (as
 /// `super::hemi::inlined`): the fast pass must inline into the loop for it to vectorise.
 #[inline(always)]
@@ -509,22 +523,10 @@ fn forward_kernel<const I: usize>(m: &Mapping, c: f64, lon: &[f64], lat: &[f64],
     };
     let then = two_inlined(#[inline(always)] |s: f64, t: f64| face_lane::<I>(c, s, t));
     run23(lon, lat, face, x, y, |lon, lat, face, x, y| {
-        #[cfg(target_arch = "x86_64")]
-        if simd::avx2() {
-            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
-            unsafe {
-                if degrees {
-                    forward_chunk_avx2(lon, lat, face, x, y, &deg, &fast, &then, &deg_exact)
-                } else {
-                    forward_chunk_avx2(lon, lat, face, x, y, &radians, &fast, &then, &exact)
-                }
-            }
-            return;
-        }
         if degrees {
-            forward_chunk(lon, lat, face, x, y, &deg, &fast, &then, &deg_exact)
+            avx2_or_baseline!(forward_chunk, forward_chunk_avx2, (lon, lat, face, x, y, &deg, &fast, &then, &deg_exact))
         } else {
-            forward_chunk(lon, lat, face, x, y, &radians, &fast, &then, &exact)
+            avx2_or_baseline!(forward_chunk, forward_chunk_avx2, (lon, lat, face, x, y, &radians, &fast, &then, &exact))
         }
     })
 }
@@ -541,22 +543,10 @@ fn inverse_kernel<const I: usize>(m: &Mapping, c: f64, face: &[u8], x: &[f64], y
         sphere_out(p, q, true)
     };
     run32(face, x, y, lon, lat, |face, x, y, lon, lat| {
-        #[cfg(target_arch = "x86_64")]
-        if simd::avx2() {
-            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
-            unsafe {
-                if degrees {
-                    inverse_chunk_avx2(face, x, y, lon, lat, &fast, &direction, &deg, &deg_exact)
-                } else {
-                    inverse_chunk_avx2(face, x, y, lon, lat, &fast, &direction, &radians, &exact)
-                }
-            }
-            return;
-        }
         if degrees {
-            inverse_chunk(face, x, y, lon, lat, &fast, &direction, &deg, &deg_exact)
+            avx2_or_baseline!(inverse_chunk, inverse_chunk_avx2, (face, x, y, lon, lat, &fast, &direction, &deg, &deg_exact))
         } else {
-            inverse_chunk(face, x, y, lon, lat, &fast, &direction, &radians, &exact)
+            avx2_or_baseline!(inverse_chunk, inverse_chunk_avx2, (face, x, y, lon, lat, &fast, &direction, &radians, &exact))
         }
     })
 }
@@ -690,13 +680,7 @@ fn forward_xyz_kernel<const I: usize>(c: f64, x: &[f64], y: &[f64], z: &[f64], f
     let fast = fwd_inlined(#[inline(always)] |p: f64, q: f64, r: f64| forward_lane::<I>(c, p, q, r));
     let then = two_inlined(#[inline(always)] |s: f64, t: f64| face_lane::<I>(c, s, t));
     run3(x, y, z, face, a, b, |x, y, z, face, a, b| {
-        #[cfg(target_arch = "x86_64")]
-        if simd::avx2() {
-            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
-            unsafe { forward_xyz_chunk_avx2(x, y, z, face, a, b, &fast, &then, &exact) };
-            return;
-        }
-        forward_xyz_chunk(x, y, z, face, a, b, &fast, &then, &exact)
+        avx2_or_baseline!(forward_xyz_chunk, forward_xyz_chunk_avx2, (x, y, z, face, a, b, &fast, &then, &exact))
     })
 }
 
@@ -714,13 +698,7 @@ fn inverse_xyz_kernel<const I: usize>(c: f64, face: &[u8], a: &[f64], b: &[f64],
     let fast = inv_inlined(#[inline(always)] |f: u8, p: f64, q: f64| inverse_lane::<I>(c, f, p, q));
     let unit = dir_inlined(#[inline(always)] |f: u8, s: f64, t: f64| unit_lane::<I>(c, f, s, t));
     run3(face, a, b, ox, oy, oz, |face, a, b, ox, oy, oz| {
-        #[cfg(target_arch = "x86_64")]
-        if simd::avx2() {
-            // SAFETY: the CPU has AVX2 and FMA, checked at run time.
-            unsafe { inverse_xyz_chunk_avx2(face, a, b, ox, oy, oz, &fast, &unit, &exact) };
-            return;
-        }
-        inverse_xyz_chunk(face, a, b, ox, oy, oz, &fast, &unit, &exact)
+        avx2_or_baseline!(inverse_xyz_chunk, inverse_xyz_chunk_avx2, (face, a, b, ox, oy, oz, &fast, &unit, &exact))
     })
 }
 
