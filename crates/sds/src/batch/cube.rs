@@ -3,17 +3,21 @@
 //! point runs the generic code on [`Fast`] (the inlined elementary functions), the same code as
 //! [`Mapping::forward_cube`] and [`Mapping::inverse_cube`].
 //!
-//! The f64 (lon, lat) slices of a north-centred spherical cube map (the default aspect, no
-//! ellipsoid) run a two-pass kernel instead, the same bits: the method is dispatched once per
-//! call to a loop monomorphised for it (one generic loop, instantiated per catalogue row by its
-//! index), the face is selected with blends instead of branches ([`face_select`],
+//! The slices of a north-centred spherical cube map (the default aspect, no ellipsoid) run
+//! kernels instead, the same bits: the (lon, lat) slices in f64, the f32 ones through them (a
+//! chunk widened, mapped, rounded once), and the unit-vector slices. The method is dispatched
+//! once per call to loops monomorphised for it (generic loops, instantiated per catalogue row by
+//! its index), the face is selected with blends instead of branches ([`face_select`],
 //! [`direction_select`]), and the method files' generic code runs on [`Lane`], which is [`Fast`]
 //! with the branch-free elementary functions of [`super::branch_free`] (the same operations, so
-//! the same bits, wherever those are valid). A point that needs more (a longitude beyond 8 pi,
-//! a latitude beyond +-pi/2, NaN or infinite input; a face above 5 or a map point outside the
-//! square) is flagged and redone by the generic code in a second pass. The loops run their
-//! AVX2 + FMA copies where the CPU has them ([`super::simd`]), the same bits again (the test
-//! `fast_slices_are_the_scalar_api_to_the_bit`).
+//! the same bits, wherever those are valid). Each step (sine and cosine, direction, face, face
+//! map; back: face map, direction, latitude, longitude) is a loop of its own over blocks of
+//! [`BLOCK`] points. A point that needs more (a longitude beyond 8 pi, a latitude beyond +-pi/2,
+//! NaN or infinite input, a vector that is zero, huge or tiny; a face above 5 or a map point
+//! outside the square) is flagged and redone by the generic code in a last pass. The loops run
+//! their AVX2 + FMA copies where the CPU has them ([`super::simd`]), the same bits again (the
+//! tests `fast_slices_are_the_scalar_api_to_the_bit` and
+//! `f32_and_vector_slices_are_the_per_point_code_to_the_bit`).
 
 use rayon::prelude::*;
 
