@@ -48,6 +48,7 @@
 //! one (-2n + 2n^2/3 + 4n^3/3, ...); the parametric rows are exactly (-n)^k / k and n^k / k
 //! (tan beta = (1 - n)/(1 + n) tan phi). Every row is held to the exact definitions by the tests.
 
+use crate::fastmath::estrin;
 use crate::real::Real;
 
 /// A named ellipsoid: PROJ's parameters (`proj -le` / PROJ's `ellps` table).
@@ -236,7 +237,9 @@ impl Folded {
     }
 
     /// phi + S(phi), branch-free: |phi| folded onto [0, pi/4], the two polynomials by Estrin's
-    /// scheme with fused multiply-adds ([`estrin_fma`]), the sign of phi put back (so -0 stays -0, and phi = 0,
+    /// scheme with fused multiply-adds ([`crate::fastmath::estrin`]; the series is a small
+    /// correction to phi, for WGS84 at most 0.0034 rad, so the evaluation order moves the
+    /// latitude by well under an ulp), the sign of phi put back (so -0 stays -0, and phi = 0,
     /// +-pi/2 give phi to the bit: S is 0 there, or below 1e-18 next to the f64 pi/2).
     #[inline(always)]
     fn apply(&self, phi: f64) -> f64 {
@@ -245,34 +248,12 @@ impl Folded {
         // pi/2 - a is exact (Sterbenz); + the f64 pi/2's shortfall from pi/2
         let x = blend(upper, (core::f64::consts::FRAC_PI_2 - a) + 6.123233995736766e-17, a);
         let z = x * x;
-        let (p, q) = (estrin_fma(&self.odd, z), estrin_fma(&self.even, z));
+        let (p, q) = (estrin::<FOLDED_TERMS, true>(&self.odd, z), estrin::<FOLDED_TERMS, true>(&self.even, z));
         let s = x * blend(upper, p - q, p + q);
         let r = phi + f64::from_bits(s.to_bits() ^ (phi.to_bits() & (1u64 << 63)));
         // +-0 gives itself (x P is a zero of P's sign there)
         blend(a == 0.0, phi, r)
     }
-}
-
-/// The polynomial with coefficients `c` (lowest first) at z by Estrin's scheme with fused
-/// multiply-adds: pairs c[2i] + c[2i+1] z, then pairs of those with z^2, z^4, ... (a dependency
-/// chain of about log2 N steps instead of Horner's N, so the latitude step's loop overlaps many
-/// points; the series is a small correction to phi, for WGS84 at most 0.0034 rad (the conformal
-/// latitude's), so the evaluation order moves the latitude by well under an ulp).
-#[inline(always)]
-fn estrin_fma<const N: usize>(c: &[f64; N], z: f64) -> f64 {
-    let mut buf = *c;
-    let (mut m, mut x) = (N, z);
-    while m > 1 {
-        let half = m.div_ceil(2);
-        let mut i = 0;
-        while i < half {
-            buf[i] = if 2 * i + 1 < m { buf[2 * i + 1].mul_add(x, buf[2 * i]) } else { buf[2 * i] };
-            i += 1;
-        }
-        m = half;
-        x *= x;
-    }
-    buf[0]
 }
 
 /// `a` if `c`, else `b`, by bits (a blend in vector code, where an `if` on floats may branch).

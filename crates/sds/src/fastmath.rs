@@ -89,13 +89,24 @@ pub(crate) const ATAN: [f64; 12] = [
 /// either way.
 #[inline(always)]
 pub(crate) fn polynomial<const N: usize>(c: &[f64; N], z: f64) -> f64 {
+    estrin::<N, false>(c, z)
+}
+
+/// Estrin's scheme ([`polynomial`]), each pair's c[2i] + c[2i+1] x as a fused multiply-add
+/// where `FMA` (one rounding; a libm call on a CPU without FMA), else a product and a sum.
+#[inline(always)]
+pub(crate) fn estrin<const N: usize, const FMA: bool>(c: &[f64; N], z: f64) -> f64 {
     let mut buf = *c;
     let (mut m, mut x) = (N, z);
     while m > 1 {
         let half = m.div_ceil(2);
         let mut i = 0;
         while i < half {
-            buf[i] = if 2 * i + 1 < m { buf[2 * i] + buf[2 * i + 1] * x } else { buf[2 * i] };
+            buf[i] = match (2 * i + 1 < m, FMA) {
+                (true, true) => buf[2 * i + 1].mul_add(x, buf[2 * i]),
+                (true, false) => buf[2 * i] + buf[2 * i + 1] * x,
+                (false, _) => buf[2 * i],
+            };
             i += 1;
         }
         m = half;
